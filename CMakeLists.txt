@@ -1,0 +1,52 @@
+cmake_minimum_required(VERSION 3.18)
+project(ocslam VERSION 0.1.0 LANGUAGES CXX)
+
+# Release by default: every figure this project prints is a timing or a long Monte-Carlo run.
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+option(BUILD_TESTING "Build the GoogleTest suites" ON)
+option(OCSLAM_BUILD_BENCHMARKS "Build the Google Benchmark micro benchmarks" OFF)
+set(OCSLAM_DATASETS "${CMAKE_CURRENT_SOURCE_DIR}/../shared/datasets" CACHE PATH
+    "Folder holding the public datasets (victoria_park_isam/, mrclam7/, ...); the environment variable OCSLAM_DATASETS overrides it at run time")
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(Ceres 2.1 REQUIRED COMPONENTS SuiteSparse)
+find_package(Boost 1.74 REQUIRED COMPONENTS program_options)
+find_package(spdlog REQUIRED)
+find_package(nlohmann_json 3.10 REQUIRED)
+find_package(Threads REQUIRED)
+
+add_compile_options(-Wall -Wextra)
+include(GNUInstallDirs)
+
+add_subdirectory(lib)
+add_subdirectory(apps)
+
+if(BUILD_TESTING)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  add_subdirectory(tests)
+endif()
+
+if(OCSLAM_BUILD_BENCHMARKS)
+  find_package(benchmark REQUIRED)
+  add_subdirectory(bench)
+endif()
+
+include(CMakePackageConfigHelpers)
+install(EXPORT ocslamTargets NAMESPACE ocslam:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/ocslam)
+configure_package_config_file(cmake/ocslamConfig.cmake.in
+  ${CMAKE_CURRENT_BINARY_DIR}/ocslamConfig.cmake
+  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/ocslam)
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/ocslamConfigVersion.cmake
+  COMPATIBILITY SameMajorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/ocslamConfig.cmake
+  ${CMAKE_CURRENT_BINARY_DIR}/ocslamConfigVersion.cmake
+  DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/ocslam)

@@ -1,0 +1,17 @@
+#pragma once
+// The corner-log unicycle model: o = (v, w), d = [v dt, 0], dphi = w dt
+// (docs/corner-log-format.md, discrete unicycle).
+
+#include "ocslam/models/motion_model.h"
+
+namespace ocslam::models {
+
+class UnicycleModel final : public MotionModel {
+ public:
+  std::string name() const override { return "unicycle"; }
+  int controlDim() const override { return 2; }
+  BodyIncrement increment(const ControlVec& o, double dt) const override;
+  ControlJac incrementJacobian(const ControlVec& o, double dt) const override;
+};
+
+}  // namespace ocslam::models
