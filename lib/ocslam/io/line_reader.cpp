@@ -1,0 +1,130 @@
+#include "ocslam/io/line_reader.h"
+
+#include <cerrno>
+#include <charconv>
+#include <cmath>
+#include <cstdlib>
+
+namespace ocslam::io {
+
+LineReader::LineReader(const std::string& path, char comment, std::size_t max_line_bytes)
+    : path_(path), in_(path, std::ios::binary), comment_(comment), max_line_bytes_(max_line_bytes) {
+  if (!in_) throw InputError(path, 0, "cannot open the file for reading");
+}
+
+bool LineReader::next() {
+  while (true) {
+    tokens_.clear();
+    line_.clear();
+    if (!std::getline(in_, line_)) {
+      if (in_.bad()) throw InputError(path_, line_no_ + 1, "read error");
+      return false;
+    }
+    ++line_no_;
+    if (line_.size() > max_line_bytes_)
+      fail("line is longer than " + std::to_string(max_line_bytes_) + " bytes");
+    if (!line_.empty() && line_.back() == '\r') line_.pop_back();
+    std::size_t end = line_.size();
+    if (comment_ != '\0') {
+      const std::size_t c = line_.find(comment_);
+      if (c != std::string::npos) end = c;
+    }
+    std::size_t i = 0;
+    while (i < end) {
+      const unsigned char ch = static_cast<unsigned char>(line_[i]);
+      if (ch == ' ' || ch == '\t' || ch == '\v' || ch == '\f') {
+        ++i;
+        continue;
+      }
+      if (ch < 0x20 || ch >= 0x7f) fail("unexpected non-text byte (expected printable ASCII)");
+      std::size_t j = i;
+      while (j < end && line_[j] != ' ' && line_[j] != '\t' && line_[j] != '\v' &&
+             line_[j] != '\f') {
+        const unsigned char cj = static_cast<unsigned char>(line_[j]);
+        if (cj < 0x20 || cj >= 0x7f) fail("unexpected non-text byte (expected printable ASCII)");
+        ++j;
+      }
+      tokens_.emplace_back(line_.data() + i, j - i);
+      i = j;
+    }
+    if (!tokens_.empty()) return true;
+  }
+}
+
+void LineReader::fail(const std::string& what) const { throw InputError(path_, line_no_, what); }
+
+void LineReader::expectFields(std::size_t n, const std::string& what) const {
+  if (tokens_.size() != n)
+    fail(what + " expects " + std::to_string(n) + " fields, found " +
+         std::to_string(tokens_.size()));
+}
+
+void LineReader::expectAtLeast(std::size_t n, const std::string& what) const {
+  if (tokens_.size() < n)
+    fail(what + " expects at least " + std::to_string(n) + " fields, found " +
+         std::to_string(tokens_.size()));
+}
+
+bool parseDouble(std::string_view s, double* out) {
+  if (s.empty() || s.size() > 64) return false;
+  char buf[72];
+  s.copy(buf, s.size());
+  buf[s.size()] = '\0';
+  // strtod accepts "nan", "inf", hex floats and leading spaces: reject all of them explicitly.
+  for (char c : s)
+    if (!((c >= '0' && c <= '9') || c == '.' || c == '-' || c == '+' || c == 'e' || c == 'E'))
+      return false;
+  errno = 0;
+  char* end = nullptr;
+  const double v = std::strtod(buf, &end);
+  if (end != buf + s.size() || errno == ERANGE || !std::isfinite(v)) return false;
+  *out = v;
+  return true;
+}
+
+bool parseInt(std::string_view s, std::int64_t* out) {
+  if (s.empty()) return false;
+  const char* b = s.data();
+  if (*b == '+') ++b;
+  std::int64_t v = 0;
+  const auto [p, ec] = std::from_chars(b, s.data() + s.size(), v);
+  if (ec != std::errc() || p != s.data() + s.size()) return false;
+  *out = v;
+  return true;
+}
+
+double LineReader::number(std::size_t i, const char* name) const {
+  double v = 0;
+  if (i >= tokens_.size()) fail(std::string("missing field ") + name);
+  if (!parseDouble(tokens_[i], &v))
+    fail(std::string("field ") + std::to_string(i + 1) + " (" + name +
+         ") must be a finite number, found '" + std::string(tokens_[i].substr(0, 40)) + "'");
+  return v;
+}
+
+double LineReader::positive(std::size_t i, const char* name) const {
+  const double v = number(i, name);
+  if (!(v > 0)) fail(std::string(name) + " must be positive, found " + std::string(tokens_[i]));
+  return v;
+}
+
+double LineReader::nonNegative(std::size_t i, const char* name) const {
+  const double v = number(i, name);
+  if (v < 0) fail(std::string(name) + " must be non-negative, found " + std::string(tokens_[i]));
+  return v;
+}
+
+std::int64_t LineReader::integer(std::size_t i, const char* name, std::int64_t lo,
+                                 std::int64_t hi) const {
+  std::int64_t v = 0;
+  if (i >= tokens_.size()) fail(std::string("missing field ") + name);
+  if (!parseInt(tokens_[i], &v))
+    fail(std::string("field ") + std::to_string(i + 1) + " (" + name +
+         ") must be an integer, found '" + std::string(tokens_[i].substr(0, 40)) + "'");
+  if (v < lo || v > hi)
+    fail(std::string(name) + " must be in [" + std::to_string(lo) + ", " + std::to_string(hi) +
+         "], found " + std::to_string(v));
+  return v;
+}
+
+}  // namespace ocslam::io

@@ -1,0 +1,65 @@
+#pragma once
+// LineReader: reads a text file line by line, splits each line into whitespace-separated tokens
+// (comments from `comment` to the end of the line removed, CR of CRLF line ends dropped) and
+// parses numbers strictly: a field that is not entirely a finite number in range is an
+// InputError naming the file, the line and the field. Every loader reads through it.
+
+#include <cstdint>
+#include <fstream>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "ocslam/io/input_error.h"
+
+namespace ocslam::io {
+
+class LineReader {
+ public:
+  /// Opens `path`; throws InputError(path, 0, ...) if it cannot be read.
+  /// `comment` is the comment character ('\0' for none).
+  explicit LineReader(const std::string& path, char comment = '#',
+                      std::size_t max_line_bytes = 1 << 20);
+
+  /// Advances to the next line that has at least one token. False at end of file.
+  bool next();
+
+  int lineNumber() const { return line_no_; }
+  const std::string& path() const { return path_; }
+  const std::vector<std::string_view>& tokens() const { return tokens_; }
+  std::size_t size() const { return tokens_.size(); }
+  std::string_view token(std::size_t i) const { return tokens_.at(i); }
+
+  /// Throws unless the line has exactly n tokens ("`what` expects n fields, found m").
+  void expectFields(std::size_t n, const std::string& what) const;
+  /// Throws unless the line has at least n tokens.
+  void expectAtLeast(std::size_t n, const std::string& what) const;
+
+  /// Token i as a finite double; `name` is used in the message.
+  double number(std::size_t i, const char* name) const;
+  /// Token i as a finite, strictly positive double.
+  double positive(std::size_t i, const char* name) const;
+  /// Token i as a finite, non-negative double.
+  double nonNegative(std::size_t i, const char* name) const;
+  /// Token i as an integer within [lo, hi].
+  std::int64_t integer(std::size_t i, const char* name, std::int64_t lo, std::int64_t hi) const;
+
+  /// Throws InputError at the current line.
+  [[noreturn]] void fail(const std::string& what) const;
+
+ private:
+  std::string path_;
+  std::ifstream in_;
+  char comment_;
+  std::size_t max_line_bytes_;
+  int line_no_ = 0;
+  std::string line_;
+  std::vector<std::string_view> tokens_;
+};
+
+/// Parses a whole string_view as a finite double; false if it is not one.
+bool parseDouble(std::string_view s, double* out);
+/// Parses a whole string_view as a base-10 integer; false if it is not one or overflows.
+bool parseInt(std::string_view s, std::int64_t* out);
+
+}  // namespace ocslam::io
