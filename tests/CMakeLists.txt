@@ -9,5 +9,7 @@ target_compile_definitions(ocslam_tests PRIVATE
   OCSLAM_DATASETS_DEFAULT="${OCSLAM_DATASETS}"
   OCSLAM_BIN_DIR="${PROJECT_BINARY_DIR}/apps")
 # The app-level tests run the executables, so build them first.
-add_dependencies(ocslam_tests ${OCSLAM_APPS})
+if(OCSLAM_APPS)
+  add_dependencies(ocslam_tests ${OCSLAM_APPS})
+endif()
 gtest_discover_tests(ocslam_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
