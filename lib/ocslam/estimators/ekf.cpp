@@ -1,0 +1,168 @@
+#include "ocslam/estimators/ekf.h"
+
+#include <Eigen/LU>
+#include <algorithm>
+#include <stdexcept>
+
+namespace ocslam::estimators {
+
+Ekf::Ekf(LinearizationPoint policy, EstimatorOptions options)
+    : LandmarkFilter(options), policy_(policy) {}
+
+std::string Ekf::name() const {
+  switch (policy_) {
+    case LinearizationPoint::kStandard:
+      return "std-ekf";
+    case LinearizationPoint::kIdeal:
+      return "ideal-ekf";
+    case LinearizationPoint::kFirstEstimates:
+      return "fej-ekf";
+    case LinearizationPoint::kObservabilityConstrained:
+      return "oc-ekf";
+  }
+  return "ekf";
+}
+
+void Ekf::reset(const core::Recording& recording) {
+  LandmarkFilter::reset(recording);
+  prior_ = state_.robot();  // p_{R,0|-1} = the initial pose
+  n_R_ = prior_.head<2>();  // D_{-1} = 0
+  n_L_.clear();
+  n_L_.reserve(state_.ids().capacity());
+}
+
+const core::Pose2& Ekf::truePose(int k) const {
+  if (!truth_poses_ || k < 0 || k >= static_cast<int>(truth_poses_->size()))
+    throw std::invalid_argument("ideal-ekf: no true pose for step " + std::to_string(k));
+  return (*truth_poses_)[k];
+}
+
+const Eigen::Vector2d& Ekf::trueLandmark(int id) const {
+  const auto it = truth_landmarks_->find(id);
+  if (it == truth_landmarks_->end())
+    throw std::invalid_argument("ideal-ekf: no true position for landmark " + std::to_string(id));
+  return it->second;
+}
+
+Eigen::Vector2d Ekf::constrainedRobotPoint(const std::vector<int>& next_ids) {
+  // min |p*_R - p_R|^2 + sum_i |p*_Li - p_Li|^2  s.t.  p*_Li - p*_R = c_i = n_Li - n_R
+  // closed form: e_i = (p_Li - p_R) - c_i, p*_R = p_R + sum e_i / (|O| + 1).
+  const Eigen::Vector2d p_R = state_.robot().head<2>();
+  Eigen::Vector2d sum = Eigen::Vector2d::Zero();
+  seen_slots_.clear();
+  for (int id : next_ids) {
+    const int slot = state_.slotOf(id);
+    if (slot < 0 || std::find(seen_slots_.begin(), seen_slots_.end(), slot) != seen_slots_.end())
+      continue;
+    seen_slots_.push_back(slot);
+    sum += (state_.landmark(slot) - p_R) - (n_L_[slot] - n_R_);
+  }
+  return p_R + sum / static_cast<double>(seen_slots_.size() + 1);
+}
+
+PropagationLinearization Ekf::linearizePropagation(const ControlVec& o, const ControlCov& Q,
+                                                   double dt, const std::vector<int>& next_ids) {
+  const core::Pose2 x = state_.robot();
+  PropagationLinearization lin;
+  lin.x_R = motion_->propagate(x, o, dt);  // (10) the mean uses the estimate
+  double phi_G = x(2);
+  switch (policy_) {
+    case LinearizationPoint::kStandard:
+      p_start_ = x.head<2>();
+      p_end_ = lin.x_R.head<2>();
+      break;
+    case LinearizationPoint::kIdeal:
+      p_start_ = truePose(step_).head<2>();
+      p_end_ = truePose(step_ + 1).head<2>();
+      phi_G = truePose(step_)(2);
+      break;
+    case LinearizationPoint::kFirstEstimates:
+      p_start_ = n_R_;  // = p_{R,k|k-1}
+      p_end_ = lin.x_R.head<2>();
+      break;
+    case LinearizationPoint::kObservabilityConstrained:
+      p_start_ = constrainedRobotPoint(next_ids);
+      p_end_ = lin.x_R.head<2>();
+      break;
+  }
+  lin.Phi_R = models::MotionModel::robotJacobian(p_start_, p_end_);
+  const ControlJac G = motion_->noiseJacobian(phi_G, o, dt);
+  lin.P_RR = lin.Phi_R * state_.robotCov() * lin.Phi_R.transpose() + G * Q * G.transpose();
+  return lin;
+}
+
+void Ekf::afterPropagation(const PropagationLinearization& lin) {
+  prior_ = lin.x_R;
+  // C1: n_R,k+1 = n_R,k + (p_end - p_start); for FEJ this is p_{R,k+1|k}, for the OC-EKF
+  // p_{R,k+1|k} + D_k with D_k = D_{k-1} + p_{R,k|k-1} - p*_R.
+  n_R_ += p_end_ - p_start_;
+}
+
+void Ekf::measurementPoint(int slot, int id, const Eigen::Vector2d& p_L, double* phi,
+                           Eigen::Vector2d* dp) const {
+  switch (policy_) {
+    case LinearizationPoint::kStandard: {
+      const core::Pose2 x = state_.robot();
+      *phi = x(2);
+      *dp = p_L - x.head<2>();
+      return;
+    }
+    case LinearizationPoint::kIdeal: {
+      const core::Pose2& xt = truePose(step_);
+      *phi = xt(2);
+      *dp = trueLandmark(id) - xt.head<2>();
+      return;
+    }
+    case LinearizationPoint::kFirstEstimates:
+    case LinearizationPoint::kObservabilityConstrained:
+      *phi = prior_(2);  // phi_{k+1|k}
+      // C2: p_L^H - p_R^H = n_L - n_R (FEJ: first estimate minus the step's prior position).
+      *dp = slot >= 0 ? Eigen::Vector2d(n_L_[slot] - n_R_) : Eigen::Vector2d(p_L - prior_.head<2>());
+      return;
+  }
+}
+
+UpdateLinearization Ekf::linearizeUpdate(int slot, const core::Observation& obs) {
+  const core::Pose2 x = state_.robot();
+  const Eigen::Vector2d p_L = state_.landmark(slot);
+  UpdateLinearization lin;
+  lin.z_hat = measurement_->predict(x, p_L);  // the residual always uses the current estimates
+  double phi = 0;
+  Eigen::Vector2d dp;
+  measurementPoint(slot, obs.landmark_id, p_L, &phi, &dp);
+  measurement_->jacobians(phi, dp, &lin.H_R, &lin.H_L);
+  const int li = SlamState::index(slot);
+  const auto P = state_.cov();
+  lin.S = lin.H_R * P.topLeftCorner<3, 3>() * lin.H_R.transpose() +
+          lin.H_R * P.block<3, 2>(0, li) * lin.H_L.transpose() +
+          lin.H_L * P.block<2, 3>(li, 0) * lin.H_R.transpose() +
+          lin.H_L * P.block<2, 2>(li, li) * lin.H_L.transpose() + obs.R;
+  return lin;
+}
+
+InitializationLinearization Ekf::linearizeInitialization(const core::Observation& obs) {
+  if (!measurement_->invertible())
+    throw std::logic_error(name() + ": the measurement model cannot initialise a landmark");
+  const core::Pose2 x = state_.robot();
+  InitializationLinearization lin;
+  lin.p_L = measurement_->inverse(x, obs.z);  // (42) at the current estimate
+  double phi = 0;
+  Eigen::Vector2d dp;
+  measurementPoint(-1, obs.landmark_id, lin.p_L, &phi, &dp);
+  measurement_->jacobians(phi, dp, &lin.H_R, &lin.H_L);
+  const Eigen::Matrix2d H_L_inv = Eigen::Matrix2d(lin.H_L).inverse();
+  // P_Lx = -H_L^-1 H_R P_Rx, P_LL = H_L^-1 (H_R P_RR H_R^T + R) H_L^-T (docs/oc-ekf.md)
+  lin.A_x = -H_L_inv * lin.H_R;
+  const Eigen::Matrix2d inner =
+      lin.H_R * state_.robotCov() * lin.H_R.transpose() + Eigen::Matrix2d(obs.R);
+  lin.P_LL = H_L_inv * inner * H_L_inv.transpose();
+  return lin;
+}
+
+void Ekf::afterInitialization(int slot, const InitializationLinearization& lin) {
+  if (static_cast<int>(n_L_.size()) <= slot) n_L_.resize(slot + 1, Eigen::Vector2d::Zero());
+  // C2 at the initialising step: n_L - n_R = p_L - p_{R,k+1|k}, i.e. n_L = p_L + D_k.
+  n_L_[slot] = lin.p_L - prior_.head<2>() + n_R_;
+}
+
+}  // namespace ocslam::estimators

@@ -1,0 +1,150 @@
+#pragma once
+// Estimator: the interface the replay engine drives, and LandmarkFilter, the one filter loop
+// every constant-size estimator (the EKF variants, the Std-/OC-UKF) shares. A variant only says
+// how it linearises (its Jacobians or regression matrices); the covariance propagation (33),
+// the Kalman update (21)-(24) and the augmentation (51) are written once, here.
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "ocslam/core/recording.h"
+#include "ocslam/estimators/slam_state.h"
+
+namespace ocslam::estimators {
+
+struct EstimatorOptions {
+  /// Mahalanobis gate on the innovation: reject a measurement whose squared Mahalanobis
+  /// distance exceeds the chi-square quantile of `gate_probability` (m degrees of freedom).
+  bool gate = false;
+  double gate_probability = 0.997;
+  /// Keep every Jacobian the filter used (for the observability matrix (54)); off by default.
+  bool log_jacobians = false;
+  /// Landmark capacity to reserve up front (the state grows geometrically beyond it).
+  int reserve_landmarks = 0;
+};
+
+/// What happened to one observation.
+enum class ObservationOutcome { kInitialized, kUpdated, kRejected, kSkipped };
+
+/// One linearisation the filter used: a propagation (Phi_R) or a measurement (H_R, H_L on the
+/// landmark in `slot`). `initialization` marks the measurement that created the landmark.
+struct JacobianRecord {
+  bool propagation = false;
+  int step = 0;
+  Eigen::Matrix3d Phi_R = Eigen::Matrix3d::Identity();
+  int slot = -1;
+  bool initialization = false;
+  MeasJacRobot H_R;
+  MeasJacLandmark H_L;
+};
+
+/// Counters every estimator keeps.
+struct EstimatorCounters {
+  std::int64_t propagations = 0;
+  std::int64_t updates = 0;
+  std::int64_t initializations = 0;
+  std::int64_t outliers_rejected = 0;
+  std::int64_t cholesky_jitters = 0;  ///< sigma-point factorisations that needed jitter
+};
+
+class Estimator {
+ public:
+  explicit Estimator(EstimatorOptions options) : options_(options) {}
+  virtual ~Estimator() = default;
+
+  /// The estimator's name in reports ("std-ekf", "oc-ukf", ...).
+  virtual std::string name() const = 0;
+  /// True if the estimator needs TRUTH lines (Ideal-EKF).
+  virtual bool needsTruth() const { return false; }
+
+  /// Starts over from the recording's START prior (and its models and truth).
+  virtual void reset(const core::Recording& recording);
+  /// Propagates from pose k to k+1 with control o (covariance Q) held for dt. `next_ids` are
+  /// the landmark ids observed at pose k+1 (the OC-EKF needs them, others ignore them).
+  virtual void propagate(const ControlVec& o, const ControlCov& Q, double dt,
+                         const std::vector<int>& next_ids) = 0;
+  /// Initialises (first sight) or updates with one observation at the current pose.
+  virtual ObservationOutcome observe(const core::Observation& obs) = 0;
+
+  const SlamState& state() const { return state_; }
+  /// Index of the current pose (0 at START, +1 per propagation).
+  int step() const { return step_; }
+  const EstimatorCounters& counters() const { return counters_; }
+  const std::vector<JacobianRecord>& jacobianLog() const { return jacobian_log_; }
+  const EstimatorOptions& options() const { return options_; }
+
+ protected:
+  /// Kalman update (21)-(24) given P H^T (n x m), S and the innovation nu:
+  /// K = P H^T S^-1, x += K nu, P -= K S K^T, then symmetric. Returns false if S is singular.
+  bool kalmanUpdate(const Eigen::Ref<const Eigen::MatrixXd>& PHt, const MeasCov& S,
+                    const MeasVec& nu);
+  /// Squared Mahalanobis distance nu^T S^-1 nu and the gate decision (counts rejections).
+  bool passesGate(const MeasCov& S, const MeasVec& nu);
+
+  EstimatorOptions options_;
+  SlamState state_;
+  models::MotionModelPtr motion_;
+  models::MeasurementModelPtr measurement_;
+  const std::vector<core::Pose2>* truth_poses_ = nullptr;
+  const std::map<int, Eigen::Vector2d>* truth_landmarks_ = nullptr;
+  int step_ = 0;
+  EstimatorCounters counters_;
+  std::vector<JacobianRecord> jacobian_log_;
+  Eigen::MatrixXd PHt_buffer_;  ///< reused n x m workspace
+  Eigen::MatrixXd K_buffer_;
+  Eigen::MatrixXd W_buffer_;
+};
+
+/// Linearisation of one propagation: the new robot mean and covariance and the robot Jacobian
+/// (analytic or inferred) that carries the robot-landmark cross-covariance (32)-(33).
+struct PropagationLinearization {
+  core::Pose2 x_R = core::Pose2::Zero();
+  Eigen::Matrix3d Phi_R = Eigen::Matrix3d::Identity();
+  Eigen::Matrix3d P_RR = Eigen::Matrix3d::Zero();
+};
+
+/// Linearisation of one update: predicted measurement, H on (x_R, p_Lj), innovation covariance.
+struct UpdateLinearization {
+  MeasVec z_hat;
+  MeasJacRobot H_R;
+  MeasJacLandmark H_L;
+  MeasCov S;
+};
+
+/// Linearisation of one initialisation: landmark mean, dp_L/dx_R, P_LL and the inferred or
+/// analytic measurement Jacobians of the initialising measurement ((53) for the UKF).
+struct InitializationLinearization {
+  Eigen::Vector2d p_L = Eigen::Vector2d::Zero();
+  Eigen::Matrix<double, 2, 3> A_x = Eigen::Matrix<double, 2, 3>::Zero();
+  Eigen::Matrix2d P_LL = Eigen::Matrix2d::Zero();
+  MeasJacRobot H_R;
+  MeasJacLandmark H_L;
+};
+
+/// The shared filter loop of all constant-size (EKF-cost) estimators.
+class LandmarkFilter : public Estimator {
+ public:
+  using Estimator::Estimator;
+  void reset(const core::Recording& recording) override;
+  void propagate(const ControlVec& o, const ControlCov& Q, double dt,
+                 const std::vector<int>& next_ids) final;
+  ObservationOutcome observe(const core::Observation& obs) final;
+
+ protected:
+  virtual PropagationLinearization linearizePropagation(const ControlVec& o, const ControlCov& Q,
+                                                        double dt,
+                                                        const std::vector<int>& next_ids) = 0;
+  virtual UpdateLinearization linearizeUpdate(int slot, const core::Observation& obs) = 0;
+  virtual InitializationLinearization linearizeInitialization(const core::Observation& obs) = 0;
+  /// Hooks after the shared step (nullspace bookkeeping of the OC variants).
+  virtual void afterPropagation(const PropagationLinearization&) {}
+  virtual void afterInitialization(int /*slot*/, const InitializationLinearization&) {}
+
+ private:
+  Eigen::Matrix<double, 3, Eigen::Dynamic> cross_buffer_;
+};
+
+}  // namespace ocslam::estimators

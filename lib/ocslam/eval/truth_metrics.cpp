@@ -1,0 +1,161 @@
+#include "ocslam/eval/truth_metrics.h"
+
+#include <Eigen/Cholesky>
+#include <cmath>
+#include <stdexcept>
+
+namespace ocslam::eval {
+
+void poseErrors(const core::Pose2& truth, const core::Pose2& est, const Eigen::Matrix3d& P,
+                double* position_sq, double* heading_sq, double* nees) {
+  Eigen::Vector3d e = truth - est;
+  e(2) = core::wrapAngle(e(2));
+  *position_sq = e.head<2>().squaredNorm();
+  *heading_sq = e(2) * e(2);
+  *nees = e.dot(P.ldlt().solve(e));
+}
+
+TruthScorer::TruthScorer(const std::vector<core::Pose2>& truth,
+                         const std::map<int, Eigen::Vector2d>& landmarks,
+                         std::vector<int> landmark_ids)
+    : truth_(truth), landmarks_(landmarks), ids_(std::move(landmark_ids)) {
+  if (ids_.empty())
+    for (const auto& [id, p] : landmarks_) ids_.push_back(id);
+  const std::size_t n = truth_.size();
+  for (auto* v : {&errors_.position_sq, &errors_.heading_sq, &errors_.pose_nees,
+                  &errors_.landmark_sq, &errors_.landmark_nees})
+    v->reserve(n);
+  errors_.landmark_count.reserve(n);
+}
+
+void TruthScorer::score(int step, const estimators::SlamState& state) {
+  if (step < 0 || step >= static_cast<int>(truth_.size()))
+    throw std::out_of_range("no true pose for this step");
+  double psq, hsq, nees;
+  poseErrors(truth_[step], state.robot(), state.robotCov(), &psq, &hsq, &nees);
+  errors_.position_sq.push_back(psq);
+  errors_.heading_sq.push_back(hsq);
+  errors_.pose_nees.push_back(nees);
+  double lsq = 0, lnees = 0;
+  int count = 0;
+  for (int id : ids_) {
+    const int slot = state.slotOf(id);
+    if (slot < 0) continue;
+    const auto it = landmarks_.find(id);
+    if (it == landmarks_.end()) continue;
+    const Eigen::Vector2d e = it->second - state.landmark(slot);
+    lsq += e.squaredNorm();
+    lnees += e.dot(Eigen::Matrix2d(state.landmarkCov(slot)).ldlt().solve(e));
+    ++count;
+  }
+  errors_.landmark_sq.push_back(count ? lsq / count : 0.0);
+  errors_.landmark_nees.push_back(count ? lnees / count : 0.0);
+  errors_.landmark_count.push_back(count);
+}
+
+ErrorSummary summarizeRun(const PerStepErrors& e) {
+  ErrorSummary s;
+  const std::size_t n = e.size();
+  if (n == 0) return s;
+  double p = 0, h = 0, ne = 0, l = 0, ln = 0;
+  std::size_t lk = 0;
+  for (std::size_t k = 0; k < n; ++k) {
+    p += e.position_sq[k];
+    h += e.heading_sq[k];
+    ne += e.pose_nees[k];
+    if (e.landmark_count[k] > 0) {
+      l += e.landmark_sq[k];
+      ln += e.landmark_nees[k];
+      ++lk;
+    }
+  }
+  s.robot_position_rmse_m = std::sqrt(p / n);
+  s.robot_heading_rmse_rad = std::sqrt(h / n);
+  s.robot_pose_nees = ne / n;
+  s.has_landmarks = lk > 0;
+  if (lk) {
+    s.landmark_position_rmse_m = std::sqrt(l / lk);
+    s.landmark_position_nees = ln / lk;
+  }
+  return s;
+}
+
+void MonteCarloAccumulator::add(const PerStepErrors& run) {
+  const std::size_t n = run.size();
+  if (runs_ == 0) {
+    for (auto* v : {&pos_sq_, &head_sq_, &nees_, &lm_sq_, &lm_nees_}) v->assign(n, 0.0);
+    lm_runs_.assign(n, 0);
+  } else if (n != pos_sq_.size()) {
+    throw std::invalid_argument("Monte-Carlo runs must have the same number of steps");
+  }
+  for (std::size_t k = 0; k < n; ++k) {
+    pos_sq_[k] += run.position_sq[k];
+    head_sq_[k] += run.heading_sq[k];
+    nees_[k] += run.pose_nees[k];
+    if (run.landmark_count[k] > 0) {
+      lm_sq_[k] += run.landmark_sq[k];
+      lm_nees_[k] += run.landmark_nees[k];
+      ++lm_runs_[k];
+    }
+  }
+  ++runs_;
+}
+
+std::vector<double> MonteCarloAccumulator::positionRmse() const {
+  std::vector<double> out(pos_sq_.size());
+  for (std::size_t k = 0; k < out.size(); ++k) out[k] = std::sqrt(pos_sq_[k] / runs_);
+  return out;
+}
+std::vector<double> MonteCarloAccumulator::headingRmse() const {
+  std::vector<double> out(head_sq_.size());
+  for (std::size_t k = 0; k < out.size(); ++k) out[k] = std::sqrt(head_sq_[k] / runs_);
+  return out;
+}
+std::vector<double> MonteCarloAccumulator::poseNees() const {
+  std::vector<double> out(nees_.size());
+  for (std::size_t k = 0; k < out.size(); ++k) out[k] = nees_[k] / runs_;
+  return out;
+}
+std::vector<double> MonteCarloAccumulator::landmarkRmse() const {
+  std::vector<double> out(lm_sq_.size(), 0.0);
+  for (std::size_t k = 0; k < out.size(); ++k)
+    if (lm_runs_[k] > 0) out[k] = std::sqrt(lm_sq_[k] / lm_runs_[k]);
+  return out;
+}
+std::vector<double> MonteCarloAccumulator::landmarkNees() const {
+  std::vector<double> out(lm_nees_.size(), 0.0);
+  for (std::size_t k = 0; k < out.size(); ++k)
+    if (lm_runs_[k] > 0) out[k] = lm_nees_[k] / lm_runs_[k];
+  return out;
+}
+
+ErrorSummary MonteCarloAccumulator::summary() const {
+  ErrorSummary s;
+  const std::size_t n = pos_sq_.size();
+  if (runs_ == 0 || n == 0) return s;
+  const auto pr = positionRmse(), hr = headingRmse(), ne = poseNees(), lr = landmarkRmse(),
+             ln = landmarkNees();
+  double p = 0, h = 0, e = 0, l = 0, lnn = 0;
+  std::size_t lk = 0;
+  for (std::size_t k = 0; k < n; ++k) {
+    p += pr[k];
+    h += hr[k];
+    e += ne[k];
+    if (lm_runs_[k] > 0) {
+      l += lr[k];
+      lnn += ln[k];
+      ++lk;
+    }
+  }
+  s.robot_position_rmse_m = p / n;
+  s.robot_heading_rmse_rad = h / n;
+  s.robot_pose_nees = e / n;
+  s.has_landmarks = lk > 0;
+  if (lk) {
+    s.landmark_position_rmse_m = l / lk;
+    s.landmark_position_nees = lnn / lk;
+  }
+  return s;
+}
+
+}  // namespace ocslam::eval

@@ -1,0 +1,77 @@
+#pragma once
+// Error statistics against a reference (the truth of a simulation): per-step squared errors and
+// NEES of one run, their summaries, and the Monte-Carlo averages of the paper's Tables I-II.
+//   Errors are reference minus estimate, heading error wrapped (docs/conventions.md).
+//   NEES = e^T P^-1 e with the estimator's own covariance block (Bar-Shalom et al.).
+//   One run: RMSE = sqrt(mean over poses of the squared error); NEES = mean over poses;
+//     landmarks: per pose, the mean over the landmarks mapped at that pose, then over poses.
+//   Monte-Carlo: per-pose RMSE over runs, then the mean over poses; NEES over runs and poses.
+
+#include <Eigen/Core>
+#include <map>
+#include <vector>
+
+#include "ocslam/core/pose2.h"
+#include "ocslam/estimators/slam_state.h"
+
+namespace ocslam::eval {
+
+/// Per-step errors of one run. Landmark entries are NaN-free; lm_count[k] = 0 means no scored
+/// landmark was mapped at step k.
+struct PerStepErrors {
+  std::vector<double> position_sq, heading_sq, pose_nees;
+  std::vector<double> landmark_sq, landmark_nees;  ///< means over the scored mapped landmarks
+  std::vector<int> landmark_count;
+  std::size_t size() const { return position_sq.size(); }
+};
+
+/// The metrics of the paper's tables.
+struct ErrorSummary {
+  double robot_position_rmse_m = 0, robot_heading_rmse_rad = 0, robot_pose_nees = 0;
+  double landmark_position_rmse_m = 0, landmark_position_nees = 0;
+  bool has_landmarks = false;
+};
+
+/// Scores a state against true poses and landmark positions after each step.
+class TruthScorer {
+ public:
+  /// `landmark_ids`: the landmarks to score (empty: every landmark with a true position).
+  TruthScorer(const std::vector<core::Pose2>& truth, const std::map<int, Eigen::Vector2d>& landmarks,
+              std::vector<int> landmark_ids = {});
+  void score(int step, const estimators::SlamState& state);
+  const PerStepErrors& errors() const { return errors_; }
+
+ private:
+  const std::vector<core::Pose2>& truth_;
+  const std::map<int, Eigen::Vector2d>& landmarks_;
+  std::vector<int> ids_;
+  PerStepErrors errors_;
+};
+
+/// Robot-pose errors of one step: squared position and heading error, and NEES.
+void poseErrors(const core::Pose2& truth, const core::Pose2& est, const Eigen::Matrix3d& P,
+                double* position_sq, double* heading_sq, double* nees);
+
+/// One run's summary (sqrt of time means; NEES time means).
+ErrorSummary summarizeRun(const PerStepErrors& e);
+
+/// Monte-Carlo accumulation over runs of equal length.
+class MonteCarloAccumulator {
+ public:
+  void add(const PerStepErrors& run);
+  ErrorSummary summary() const;
+  int runs() const { return runs_; }
+  /// Per-step curves: RMSE over runs and mean NEES over runs.
+  std::vector<double> positionRmse() const;
+  std::vector<double> headingRmse() const;
+  std::vector<double> poseNees() const;
+  std::vector<double> landmarkRmse() const;
+  std::vector<double> landmarkNees() const;
+
+ private:
+  int runs_ = 0;
+  std::vector<double> pos_sq_, head_sq_, nees_, lm_sq_, lm_nees_;
+  std::vector<int> lm_runs_;
+};
+
+}  // namespace ocslam::eval
