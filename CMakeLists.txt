@@ -24,6 +24,11 @@ find_package(nlohmann_json 3.10 REQUIRED)
 find_package(Threads REQUIRED)
 
 add_compile_options(-Wall -Wextra)
+# GCC 12 reports false "may be used uninitialized" warnings inside Eigen for fixed-capacity
+# (Dynamic with a maximum) vectors; they are not in ocslam code.
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  add_compile_options(-Wno-maybe-uninitialized)
+endif()
 include(GNUInstallDirs)
 
 add_subdirectory(lib)
