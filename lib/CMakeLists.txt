@@ -5,7 +5,8 @@ add_library(ocslam::ocslam ALIAS ocslam)
 target_include_directories(ocslam PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-target_link_libraries(ocslam PUBLIC Eigen3::Eigen Threads::Threads PRIVATE Ceres::ceres nlohmann_json::nlohmann_json)
+target_link_libraries(ocslam PUBLIC Eigen3::Eigen Threads::Threads nlohmann_json::nlohmann_json
+                      PRIVATE Ceres::ceres)
 set_target_properties(ocslam PROPERTIES POSITION_INDEPENDENT_CODE ON)
 install(TARGETS ocslam EXPORT ocslamTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})

@@ -1,0 +1,47 @@
+#include "ocslam/app/app_main.h"
+
+#include <unistd.h>
+
+#include <csignal>
+#include <cstring>
+#include <iostream>
+
+#include "ocslam/io/atomic_file.h"
+#include "ocslam/io/input_error.h"
+
+namespace ocslam::app {
+namespace {
+
+void onSignal(int sig) {
+  const char* msg = sig == SIGINT ? "\ninterrupted (SIGINT): no output written\n"
+                                  : "\nterminated (SIGTERM): no output written\n";
+  [[maybe_unused]] ssize_t r = ::write(STDERR_FILENO, msg, std::strlen(msg));
+  io::removeOpenTemporaries();
+  ::_exit(128 + sig);
+}
+
+}  // namespace
+
+int runMain(const std::string& app_name, const std::function<int()>& body) {
+  std::signal(SIGINT, onSignal);
+  std::signal(SIGTERM, onSignal);
+  try {
+    return body();
+  } catch (const io::InputError& e) {
+    std::cerr << e.what() << "\n";
+    return kExitUsage;
+  } catch (const UsageError& e) {
+    std::cerr << app_name << ": " << e.what() << " (see " << app_name << " --help)\n";
+    return kExitUsage;
+  } catch (const std::invalid_argument& e) {
+    std::cerr << app_name << ": " << e.what() << "\n";
+    return kExitUsage;
+  } catch (const std::exception& e) {
+    // Boost.Program_options errors derive from std::logic_error; report them as usage errors.
+    const std::string what = e.what();
+    std::cerr << app_name << ": " << what << "\n";
+    return dynamic_cast<const std::logic_error*>(&e) ? kExitUsage : kExitFailure;
+  }
+}
+
+}  // namespace ocslam::app

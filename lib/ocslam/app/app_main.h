@@ -1,0 +1,26 @@
+#pragma once
+// What every ocslam executable does around its work: exit statuses (0 ok, 1 failure,
+// 2 bad input or bad usage), SIGINT/SIGTERM handling that removes any half-written output and
+// says so, and the --help text convention.
+
+#include <functional>
+#include <stdexcept>
+#include <string>
+
+namespace ocslam::app {
+
+constexpr int kExitOk = 0;
+constexpr int kExitFailure = 1;
+constexpr int kExitUsage = 2;  ///< bad options or bad input (same as io::kExitBadInput)
+
+/// Thrown for bad command-line usage; runMain prints it with a hint to --help.
+struct UsageError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+/// Installs the signal handlers, runs `body` and maps exceptions to exit statuses:
+/// io::InputError and UsageError (and Boost.Program_options errors) -> 2 with the message,
+/// anything else -> 1.
+int runMain(const std::string& app_name, const std::function<int()>& body);
+
+}  // namespace ocslam::app

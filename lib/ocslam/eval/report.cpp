@@ -1,0 +1,77 @@
+#include "ocslam/eval/report.h"
+
+#include <cstdio>
+#include <sstream>
+
+namespace ocslam::eval {
+namespace {
+
+std::string cell(double v, int precision) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.*f", precision, v);
+  return buf;
+}
+
+}  // namespace
+
+std::string formatTable(const std::string& title, const std::vector<EstimatorReport>& rows) {
+  constexpr int kLabel = 30, kCol = 12;
+  std::ostringstream out;
+  out << title << "\n";
+  auto rule = [&] { out << std::string(kLabel + kCol * rows.size(), '-') << "\n"; };
+  auto line = [&](const std::string& label, auto value_of) {
+    char buf[64];
+    std::snprintf(buf, sizeof buf, "%-*s", kLabel, label.c_str());
+    out << buf;
+    for (const EstimatorReport& r : rows) {
+      std::snprintf(buf, sizeof buf, "%*s", kCol, value_of(r).c_str());
+      out << buf;
+    }
+    out << "\n";
+  };
+  rule();
+  line("", [](const EstimatorReport& r) { return r.name; });
+  rule();
+  const auto scored = [](const EstimatorReport& r, double v, int p) {
+    return r.scored ? cell(v, p) : std::string("-");
+  };
+  line("Robot position RMSE (m)",
+       [&](const EstimatorReport& r) { return scored(r, r.errors.robot_position_rmse_m, 4); });
+  line("Robot heading RMSE (rad)",
+       [&](const EstimatorReport& r) { return scored(r, r.errors.robot_heading_rmse_rad, 4); });
+  line("Robot pose NEES",
+       [&](const EstimatorReport& r) { return scored(r, r.errors.robot_pose_nees, 4); });
+  line("Landmark position RMSE (m)", [&](const EstimatorReport& r) {
+    return r.scored && r.errors.has_landmarks ? cell(r.errors.landmark_position_rmse_m, 4) : "-";
+  });
+  line("Landmark position NEES", [&](const EstimatorReport& r) {
+    return r.scored && r.errors.has_landmarks ? cell(r.errors.landmark_position_nees, 4) : "-";
+  });
+  line("Landmarks mapped",
+       [](const EstimatorReport& r) { return std::to_string(r.landmarks_mapped); });
+  line("Outliers rejected",
+       [](const EstimatorReport& r) { return std::to_string(r.outliers_rejected); });
+  line("Total CPU time (s)", [](const EstimatorReport& r) { return cell(r.cpu_time_s, 4); });
+  rule();
+  return out.str();
+}
+
+nlohmann::json toJson(const EstimatorReport& r) {
+  nlohmann::json j;
+  j["name"] = r.name;
+  auto num = [&](bool ok, double v) { return ok ? nlohmann::json(v) : nlohmann::json(nullptr); };
+  const bool lm = r.scored && r.errors.has_landmarks;
+  j["robot_position_rmse_m"] = num(r.scored, r.errors.robot_position_rmse_m);
+  j["robot_heading_rmse_rad"] = num(r.scored, r.errors.robot_heading_rmse_rad);
+  j["robot_pose_nees"] = num(r.scored, r.errors.robot_pose_nees);
+  j["landmark_position_rmse_m"] = num(lm, r.errors.landmark_position_rmse_m);
+  j["landmark_position_nees"] = num(lm, r.errors.landmark_position_nees);
+  j["cpu_time_s"] = r.cpu_time_s;
+  j["final_pose"] = {r.final_pose(0), r.final_pose(1), r.final_pose(2)};
+  j["outliers_rejected"] = r.outliers_rejected;
+  j["cholesky_jitters"] = r.cholesky_jitters;
+  j["landmarks_mapped"] = r.landmarks_mapped;
+  return j;
+}
+
+}  // namespace ocslam::eval

@@ -1,0 +1,32 @@
+#pragma once
+// Reports like the paper's Tables I-IV: one column per estimator, one row per metric, total
+// CPU time last; and the same figures as JSON (the schema is in docs/outputs.md).
+
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "ocslam/core/pose2.h"
+#include "ocslam/eval/truth_metrics.h"
+
+namespace ocslam::eval {
+
+/// One estimator's line in a report.
+struct EstimatorReport {
+  std::string name;
+  bool scored = false;  ///< errors are available (a reference exists)
+  ErrorSummary errors;
+  double cpu_time_s = 0;
+  core::Pose2 final_pose = core::Pose2::Zero();
+  long long outliers_rejected = 0;
+  long long cholesky_jitters = 0;
+  int landmarks_mapped = 0;
+};
+
+/// The human table. `title` is printed above it.
+std::string formatTable(const std::string& title, const std::vector<EstimatorReport>& rows);
+
+/// {"name":..., "robot_position_rmse_m":..., ...} for one estimator (null where not scored).
+nlohmann::json toJson(const EstimatorReport& r);
+
+}  // namespace ocslam::eval
