@@ -1,0 +1,334 @@
+#include "ocslam/io/mrclam.h"
+
+#include <climits>
+#include <cmath>
+#include <filesystem>
+#include <map>
+#include <memory>
+#include <vector>
+
+#include "ocslam/core/angles.h"
+#include "ocslam/io/input_error.h"
+#include "ocslam/io/line_reader.h"
+#include "ocslam/models/range_bearing_model.h"
+#include "ocslam/models/unicycle_model.h"
+
+namespace ocslam::io {
+
+namespace {
+
+constexpr int kRobotCount = 5;  // subjects 1..5 are the robots, larger subjects are landmarks
+
+struct OdometryRow {
+  double t = 0.0, v = 0.0, w = 0.0;
+};
+
+struct Sighting {
+  double t = 0.0;
+  int subject = 0;
+  double range = 0.0, bearing = 0.0;
+  int line = 0;
+};
+
+struct ViconRow {
+  double t = 0.0;
+  core::Pose2 pose = core::Pose2::Zero();
+};
+
+/// Line to blame when a file ends without a data row: the line after the last one read.
+[[noreturn]] void failNoRows(const LineReader& in, const std::string& what) {
+  throw InputError(in.path(), in.lineNumber() + 1, "expected " + what + ", found end of file");
+}
+
+/// Fails unless `t` does not go back in time; true when it repeats the previous time.
+bool checkTimeOrder(const LineReader& in, double t, double previous, bool first) {
+  if (first) return false;
+  if (t < previous)
+    in.fail("time " + std::to_string(t) + " is earlier than the previous row's " +
+            std::to_string(previous) + " (rows must be in time order)");
+  return t == previous;
+}
+
+std::map<int, int> readBarcodes(const std::string& path) {
+  LineReader in(path);
+  std::map<int, int> subject_of;  // barcode -> subject
+  std::map<int, int> seen_subjects;
+  while (in.next()) {
+    in.expectFields(2, "Barcodes.dat row (subject barcode)");
+    const int subject = static_cast<int>(in.integer(0, "subject", 1, 100000));
+    const int barcode = static_cast<int>(in.integer(1, "barcode", 0, INT_MAX));
+    if (subject_of.count(barcode)) in.fail("barcode " + std::to_string(barcode) + " listed twice");
+    if (seen_subjects.count(subject))
+      in.fail("subject " + std::to_string(subject) + " listed twice");
+    subject_of[barcode] = subject;
+    seen_subjects[subject] = barcode;
+  }
+  if (subject_of.empty()) failNoRows(in, "'subject barcode' rows");
+  return subject_of;
+}
+
+std::map<int, Eigen::Vector2d> readLandmarkTruth(const std::string& path) {
+  LineReader in(path);
+  std::map<int, Eigen::Vector2d> landmarks;
+  while (in.next()) {
+    in.expectFields(5, "Landmark_Groundtruth.dat row (subject x y sd_x sd_y)");
+    const int subject = static_cast<int>(in.integer(0, "subject", 1, 100000));
+    if (subject <= kRobotCount)
+      in.fail("subject " + std::to_string(subject) + " is a robot (1-5), not a landmark");
+    const Eigen::Vector2d p(in.number(1, "x"), in.number(2, "y"));
+    in.nonNegative(3, "sd_x");
+    in.nonNegative(4, "sd_y");
+    if (!landmarks.emplace(subject, p).second)
+      in.fail("landmark " + std::to_string(subject) + " listed twice");
+  }
+  if (landmarks.empty()) failNoRows(in, "landmark rows");
+  return landmarks;
+}
+
+/// Odometry rows in strictly increasing time; a row repeating the previous time replaces it.
+std::vector<OdometryRow> readOdometry(const std::string& path, MrclamReport* report) {
+  LineReader in(path);
+  std::vector<OdometryRow> rows;
+  while (in.next()) {
+    in.expectFields(3, "odometry row (time v w)");
+    OdometryRow row{in.number(0, "time"), in.number(1, "v"), in.number(2, "w")};
+    const bool repeat = checkTimeOrder(in, row.t, rows.empty() ? 0.0 : rows.back().t, rows.empty());
+    ++report->odometry_rows;
+    if (repeat) {
+      rows.back() = row;
+      ++report->odometry_rows_merged;
+    } else {
+      rows.push_back(row);
+    }
+  }
+  if (rows.empty()) failNoRows(in, "odometry rows (time v w)");
+  return rows;
+}
+
+/// Landmark sightings in time order; robots and unknown barcodes are dropped and counted.
+std::vector<Sighting> readSightings(const std::string& path, const std::map<int, int>& subject_of,
+                                    MrclamReport* report) {
+  LineReader in(path);
+  std::vector<Sighting> rows;
+  double previous = 0.0;
+  bool first = true;
+  while (in.next()) {
+    in.expectFields(4, "measurement row (time barcode range bearing)");
+    Sighting s;
+    s.t = in.number(0, "time");
+    const int barcode = static_cast<int>(in.integer(1, "barcode", 0, INT_MAX));
+    s.range = in.positive(2, "range");
+    s.bearing = in.number(3, "bearing");
+    if (std::abs(s.bearing) > core::kPi) in.fail("bearing must be within [-pi, pi]");
+    s.line = in.lineNumber();
+    checkTimeOrder(in, s.t, previous, first);
+    previous = s.t;
+    first = false;
+    ++report->measurement_rows;
+
+    const auto it = subject_of.find(barcode);
+    if (it == subject_of.end()) {
+      ++report->unknown_barcodes_dropped;
+      continue;
+    }
+    if (it->second <= kRobotCount) {
+      ++report->robot_sightings_dropped;
+      continue;
+    }
+    s.subject = it->second;
+    rows.push_back(s);
+  }
+  if (report->measurement_rows == 0)
+    failNoRows(in, "measurement rows (time barcode range bearing)");
+  return rows;
+}
+
+std::vector<ViconRow> readVicon(const std::string& path) {
+  LineReader in(path);
+  std::vector<ViconRow> rows;
+  while (in.next()) {
+    in.expectFields(4, "ground-truth row (time x y theta)");
+    ViconRow row;
+    row.t = in.number(0, "time");
+    row.pose << in.number(1, "x"), in.number(2, "y"), in.number(3, "theta");
+    checkTimeOrder(in, row.t, rows.empty() ? 0.0 : rows.back().t, rows.empty());
+    rows.push_back(row);
+  }
+  if (rows.empty()) failNoRows(in, "ground-truth rows (time x y theta)");
+  return rows;
+}
+
+/// Linear interpolation of the Vicon track at increasing query times (heading on the circle).
+class ViconInterpolator {
+ public:
+  explicit ViconInterpolator(const std::vector<ViconRow>& rows) : rows_(rows) {}
+
+  /// Pose at time t; times outside the track are held at its end samples (`clamped` is set).
+  core::Pose2 at(double t, bool* clamped) {
+    *clamped = t < rows_.front().t || t > rows_.back().t;
+    if (t <= rows_.front().t) return rows_.front().pose;
+    if (t >= rows_.back().t) return rows_.back().pose;
+    while (cursor_ + 1 < rows_.size() && rows_[cursor_ + 1].t < t) ++cursor_;
+    const ViconRow& a = rows_[cursor_];
+    const ViconRow& b = rows_[cursor_ + 1];
+    const double s = b.t > a.t ? (t - a.t) / (b.t - a.t) : 1.0;
+    core::Pose2 p;
+    p.head<2>() = a.pose.head<2>() + s * (b.pose.head<2>() - a.pose.head<2>());
+    p(2) = core::wrapAngle(a.pose(2) + s * core::wrapAngle(b.pose(2) - a.pose(2)));
+    return p;
+  }
+
+ private:
+  const std::vector<ViconRow>& rows_;
+  std::size_t cursor_ = 0;
+};
+
+void checkOptions(const std::string& dir, const MrclamOptions& o) {
+  auto bad = [&](const std::string& what) { throw InputError(dir, 0, "invalid option: " + what); };
+  if (o.robot < 1 || o.robot > kRobotCount) bad("robot must be 1..5");
+  if (o.max_poses == 0 || o.max_poses < -1) bad("max_poses must be positive or -1 (all)");
+  if (!(o.max_pose_gap >= 0.0)) bad("max_pose_gap must be >= 0");
+  if (!(o.velocity_noise_density > 0.0) || !(o.turn_rate_noise_density > 0.0))
+    bad("odometry noise densities must be positive");
+  if (!(o.sigma_range > 0.0) || !(o.sigma_bearing > 0.0))
+    bad("measurement sigmas must be positive");
+  if (!(o.start_sigma_xy > 0.0) || !(o.start_sigma_phi > 0.0)) bad("start sigmas must be positive");
+}
+
+/// Appends steps in time order, splitting long intervals and honouring max_poses.
+class StepSequence {
+ public:
+  StepSequence(std::vector<core::Step>* steps, const MrclamOptions& options, MrclamReport* report)
+      : steps_(steps), options_(options), report_(report) {}
+
+  bool full() const {
+    return options_.max_poses > 0 && static_cast<int>(steps_->size()) >= options_.max_poses;
+  }
+
+  /// Adds a pose at time t whose control is o; false if the pose limit came first.
+  bool add(double t, const ControlVec& o) {
+    if (!steps_->empty() && options_.max_pose_gap > 0.0) {
+      const core::Step previous = steps_->back();
+      const double gap = t - previous.t;
+      const int pieces = static_cast<int>(std::ceil(gap / options_.max_pose_gap - 1e-9));
+      for (int k = 1; k < pieces; ++k) {
+        if (full()) return false;
+        core::Step split;
+        split.t = previous.t + gap * k / pieces;
+        split.control = previous.control;
+        steps_->push_back(split);
+        ++report_->gap_poses_inserted;
+      }
+    }
+    if (full()) return false;
+    core::Step step;
+    step.t = t;
+    step.control = o;
+    steps_->push_back(step);
+    return true;
+  }
+
+ private:
+  std::vector<core::Step>* steps_;
+  const MrclamOptions& options_;
+  MrclamReport* report_;
+};
+
+}  // namespace
+
+core::Recording loadMrclam(const std::string& dir, const MrclamOptions& options,
+                           MrclamReport* report_out) {
+  checkOptions(dir, options);
+  MrclamReport report;
+  const std::string robot = "Robot" + std::to_string(options.robot);
+
+  core::Recording rec;
+  rec.source = dir + "/" + robot;
+  rec.motion = std::make_shared<models::UnicycleModel>();
+  rec.measurement = std::make_shared<models::RangeBearingModel>();
+
+  const std::map<int, int> subject_of = readBarcodes(dir + "/Barcodes.dat");
+  rec.truth_landmarks = readLandmarkTruth(dir + "/Landmark_Groundtruth.dat");
+  const std::vector<OdometryRow> odometry =
+      readOdometry(dir + "/" + robot + "_Odometry.dat", &report);
+  const std::vector<Sighting> sightings =
+      readSightings(dir + "/" + robot + "_Measurement.dat", subject_of, &report);
+
+  // Merge odometry rows and sighting times into one time-ordered pose sequence.
+  const double t_first = odometry.front().t, t_last = odometry.back().t;
+  std::size_t m = 0;
+  while (m < sightings.size() && sightings[m].t < t_first) ++m;
+  report.outside_odometry_dropped = static_cast<int>(m);
+  for (const Sighting& s : sightings)
+    if (s.t > t_last) ++report.outside_odometry_dropped;
+
+  MeasCov R(2, 2);
+  R << options.sigma_range * options.sigma_range, 0, 0,
+      options.sigma_bearing * options.sigma_bearing;
+  StepSequence sequence(&rec.steps, options, &report);
+  ControlVec held(2);
+  std::size_t i = 0;
+  while (true) {
+    const bool have_odometry = i < odometry.size();
+    const bool have_sighting = m < sightings.size() && sightings[m].t <= t_last;
+    if (!have_odometry && !have_sighting) break;
+    double t;
+    bool inserted = false;
+    if (have_odometry && (!have_sighting || odometry[i].t <= sightings[m].t)) {
+      t = odometry[i].t;
+      held << odometry[i].v, odometry[i].w;
+      ++i;
+    } else {
+      t = sightings[m].t;  // between rows: a pose of its own, holding the current row's v, w
+      inserted = true;
+    }
+    if (!sequence.add(t, held)) break;
+    if (inserted) ++report.measurement_poses_inserted;
+    for (; m < sightings.size() && sightings[m].t == t; ++m) {
+      core::Observation obs;
+      obs.landmark_id = sightings[m].subject;
+      obs.z = MeasVec(2);
+      obs.z << sightings[m].range, sightings[m].bearing;
+      obs.R = R;
+      obs.line = sightings[m].line;
+      rec.steps.back().observations.push_back(obs);
+    }
+    if (sequence.full()) break;
+  }
+
+  // Odometry noise: white noise of density q over each step's interval dt, Q = q / dt.
+  for (std::size_t k = 0; k < rec.steps.size(); ++k) {
+    double dt = 1.0;
+    if (k + 1 < rec.steps.size())
+      dt = rec.steps[k + 1].t - rec.steps[k].t;
+    else if (k > 0)
+      dt = rec.steps[k].t - rec.steps[k - 1].t;  // the last control is never applied
+    rec.steps[k].Q = ControlCov::Zero(2, 2);
+    rec.steps[k].Q(0, 0) = options.velocity_noise_density / dt;
+    rec.steps[k].Q(1, 1) = options.turn_rate_noise_density / dt;
+  }
+  report.landmark_sightings = static_cast<int>(rec.measurementCount());
+
+  const std::string truth_path = dir + "/" + robot + "_Groundtruth.dat";
+  if (std::filesystem::exists(truth_path)) {
+    const std::vector<ViconRow> vicon = readVicon(truth_path);
+    report.has_truth = true;
+    report.truth_rows = static_cast<int>(vicon.size());
+    ViconInterpolator track(vicon);
+    rec.truth.reserve(rec.steps.size());
+    for (const core::Step& step : rec.steps) {
+      bool clamped = false;
+      rec.truth.push_back(track.at(step.t, &clamped));
+      if (clamped) ++report.truth_steps_clamped;
+    }
+    rec.start = rec.truth.front();  // the Vicon pose at the first odometry time
+  }
+  rec.start_cov = Eigen::Vector3d(options.start_sigma_xy * options.start_sigma_xy,
+                                  options.start_sigma_xy * options.start_sigma_xy,
+                                  options.start_sigma_phi * options.start_sigma_phi)
+                      .asDiagonal();
+  if (report_out) *report_out = report;
+  return rec;
+}
+
+}  // namespace ocslam::io

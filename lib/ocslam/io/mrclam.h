@@ -1,0 +1,66 @@
+#pragma once
+// Loader for one robot of a UTIAS MRCLAM dataset (Leung et al., IJRR 30(8), 2011;
+// shared/datasets/mrclam7/SOURCE.md). Reads from `dir`:
+//
+//   Barcodes.dat               subject barcode            (subjects 1-5 robots, 6-20 landmarks)
+//   Landmark_Groundtruth.dat   subject x y sd_x sd_y      -> Recording::truth_landmarks
+//   RobotN_Odometry.dat        t v w                      (held until the next row)
+//   RobotN_Measurement.dat     t barcode range bearing
+//   RobotN_Groundtruth.dat     t x y theta                (Vicon; optional: absent in mrclam1)
+//
+// and builds a Recording with motion = UnicycleModel (o = (v, w)) and measurement =
+// RangeBearingModel. Poses: one at every odometry row time and one at every measurement time
+// that falls between rows (holding the row's v, w), so no measurement is attached late; all
+// measurements with the same time share one pose. Sightings of robots (subjects 1-5) and of
+// barcodes missing from Barcodes.dat are dropped and counted in MrclamReport.
+
+#include <string>
+
+#include "ocslam/core/recording.h"
+
+namespace ocslam::io {
+
+struct MrclamOptions {
+  int robot = 1;       ///< 1..5
+  int max_poses = -1;  ///< keep only the first max_poses poses (-1: all)
+  /// Split any interval between consecutive poses that is longer than this (s) into equal
+  /// sub-steps holding the same control (0: never split).
+  double max_pose_gap = 0.0;
+  /// White-noise spectral densities of the odometry errors, measured against Vicon on
+  /// mrclam7 (SOURCE.md): q_v in m^2/s and q_w in rad^2/s. A step of length dt gets
+  /// Q = diag(q_v / dt, q_w / dt), i.e. sv = sqrt(q_v / dt), sw = sqrt(q_w / dt).
+  double velocity_noise_density = 1.5e-4;
+  double turn_rate_noise_density = 1.9e-3;
+  double sigma_range = 0.125;     ///< m (residuals against Vicon, SOURCE.md)
+  double sigma_bearing = 0.0275;  ///< rad
+  /// Standard deviations of the start prior. With ground truth the start is the Vicon pose at
+  /// the first odometry time (sub-millimetre survey), else (0, 0, 0), which then defines the frame.
+  double start_sigma_xy = 1e-3;   ///< m
+  double start_sigma_phi = 1e-3;  ///< rad
+};
+
+/// What the loader read and what it dropped.
+struct MrclamReport {
+  int odometry_rows = 0;
+  int odometry_rows_merged = 0;  ///< rows sharing their time with the next row (the later wins)
+  int measurement_rows = 0;
+  int landmark_sightings = 0;  ///< kept as observations (within the kept poses)
+  int robot_sightings_dropped = 0;
+  int unknown_barcodes_dropped = 0;
+  int outside_odometry_dropped =
+      0;  ///< measurements before the first / after the last odometry row
+  int measurement_poses_inserted = 0;  ///< poses added at measurement times between odometry rows
+  int gap_poses_inserted = 0;          ///< poses added by max_pose_gap
+  bool has_truth = false;
+  int truth_rows = 0;
+  int truth_steps_clamped = 0;  ///< steps outside the Vicon time span (held at the end sample)
+};
+
+/// Loads robot options.robot of the dataset in `dir`. Throws InputError "file:line: ..." on
+/// malformed rows (field counts, non-finite numbers, decreasing times, ids out of range,
+/// duplicate barcodes or landmarks, non-positive ranges), on a missing required file and on
+/// invalid options (line 0).
+core::Recording loadMrclam(const std::string& dir, const MrclamOptions& options = {},
+                           MrclamReport* report = nullptr);
+
+}  // namespace ocslam::io
