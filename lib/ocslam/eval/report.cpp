@@ -1,14 +1,20 @@
 #include "ocslam/eval/report.h"
 
+#include <cmath>
 #include <cstdio>
 #include <sstream>
 
 namespace ocslam::eval {
 namespace {
 
+// Fixed point for ordinary values; %g beyond 1e5 so a diverged estimator's figures stay
+// readable in their column instead of running over it.
 std::string cell(double v, int precision) {
   char buf[64];
-  std::snprintf(buf, sizeof buf, "%.*f", precision, v);
+  if (std::isfinite(v) && std::abs(v) < 1e5)
+    std::snprintf(buf, sizeof buf, "%.*f", precision, v);
+  else
+    std::snprintf(buf, sizeof buf, "%.4g", v);
   return buf;
 }
 
@@ -47,8 +53,9 @@ std::string formatTable(const std::string& title, const std::vector<EstimatorRep
   line("Landmark position NEES", [&](const EstimatorReport& r) {
     return r.scored && r.errors.has_landmarks ? cell(r.errors.landmark_position_nees, 4) : "-";
   });
-  line("Landmarks mapped",
-       [](const EstimatorReport& r) { return std::to_string(r.landmarks_mapped); });
+  line("Landmarks mapped", [](const EstimatorReport& r) {
+    return r.landmarks_mapped >= 0 ? std::to_string(r.landmarks_mapped) : std::string("-");
+  });
   line("Outliers rejected",
        [](const EstimatorReport& r) { return std::to_string(r.outliers_rejected); });
   line("Total CPU time (s)", [](const EstimatorReport& r) { return cell(r.cpu_time_s, 4); });
@@ -70,7 +77,8 @@ nlohmann::json toJson(const EstimatorReport& r) {
   j["final_pose"] = {r.final_pose(0), r.final_pose(1), r.final_pose(2)};
   j["outliers_rejected"] = r.outliers_rejected;
   j["cholesky_jitters"] = r.cholesky_jitters;
-  j["landmarks_mapped"] = r.landmarks_mapped;
+  j["landmarks_mapped"] =
+      r.landmarks_mapped >= 0 ? nlohmann::json(r.landmarks_mapped) : nlohmann::json(nullptr);
   return j;
 }
 

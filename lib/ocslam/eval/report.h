@@ -20,7 +20,7 @@ struct EstimatorReport {
   core::Pose2 final_pose = core::Pose2::Zero();
   long long outliers_rejected = 0;
   long long cholesky_jitters = 0;
-  int landmarks_mapped = 0;
+  int landmarks_mapped = -1;  ///< -1: not applicable (Monte-Carlo summaries)
 };
 
 /// The human table. `title` is printed above it.

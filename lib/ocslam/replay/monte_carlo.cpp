@@ -1,0 +1,99 @@
+#include "ocslam/replay/monte_carlo.h"
+
+#include <atomic>
+#include <chrono>
+#include <map>
+#include <mutex>
+#include <optional>
+#include <thread>
+
+#include "ocslam/replay/evaluation.h"
+
+namespace ocslam::replay {
+namespace {
+
+struct RunOutput {
+  std::vector<eval::PerStepErrors> errors;  // per estimator
+  std::vector<double> cpu;
+  std::vector<long long> outliers, jitters;
+  std::vector<double> times;
+};
+
+}  // namespace
+
+std::uint64_t runSeed(std::uint64_t seed, int run) {
+  std::uint64_t z = seed + 0x9E3779B97F4A7C15ULL * (static_cast<std::uint64_t>(run) + 1);
+  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ULL;
+  z = (z ^ (z >> 27)) * 0x94D049BB133111EBULL;
+  return z ^ (z >> 31);
+}
+
+MonteCarloResult runMonteCarlo(const std::function<core::Recording(std::uint64_t)>& simulate_run,
+                               const std::vector<std::string>& names,
+                               const MonteCarloOptions& options) {
+  const auto wall0 = std::chrono::steady_clock::now();
+  MonteCarloResult result;
+  result.runs = options.runs;
+  for (const std::string& n : names) result.estimators.push_back({n, {}, 0, 0, 0});
+
+  std::atomic<int> next{0};
+  std::mutex mutex;
+  std::map<int, RunOutput> pending;  // finished runs waiting to be folded in order
+  int next_fold = 0;
+  std::exception_ptr failure;
+
+  auto fold = [&](RunOutput&& out) {  // called with the mutex held, in run order
+    for (std::size_t e = 0; e < names.size(); ++e) {
+      MonteCarloEstimatorResult& r = result.estimators[e];
+      r.accumulator.add(out.errors[e]);
+      r.cpu_time_s += out.cpu[e];
+      r.outliers_rejected += out.outliers[e];
+      r.cholesky_jitters += out.jitters[e];
+    }
+    if (result.step_times.empty()) result.step_times = std::move(out.times);
+  };
+
+  auto worker = [&]() {
+    while (true) {
+      const int i = next.fetch_add(1);
+      if (i >= options.runs) return;
+      try {
+        const core::Recording rec = simulate_run(runSeed(options.seed, options.first_run + i));
+        RunOutput out;
+        for (const std::string& n : names) {
+          EstimatorRun run = runAndScore(rec, n, options.estimator);
+          out.errors.push_back(std::move(run.errors));
+          out.cpu.push_back(run.result.cpu_time_s);
+          out.outliers.push_back(run.result.counters.outliers_rejected);
+          out.jitters.push_back(run.result.counters.cholesky_jitters);
+        }
+        for (const core::Step& s : rec.steps) out.times.push_back(s.t);
+        std::lock_guard<std::mutex> lock(mutex);
+        pending.emplace(i, std::move(out));
+        while (!pending.empty() && pending.begin()->first == next_fold) {
+          fold(std::move(pending.begin()->second));
+          pending.erase(pending.begin());
+          ++next_fold;
+          if (options.progress) options.progress(next_fold, options.runs);
+        }
+      } catch (...) {
+        std::lock_guard<std::mutex> lock(mutex);
+        if (!failure) failure = std::current_exception();
+        next.store(options.runs);
+        return;
+      }
+    }
+  };
+
+  const int threads = std::max(1, std::min(options.threads, options.runs));
+  std::vector<std::thread> pool;
+  for (int t = 1; t < threads; ++t) pool.emplace_back(worker);
+  worker();
+  for (auto& t : pool) t.join();
+  if (failure) std::rethrow_exception(failure);
+  result.wall_time_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+  return result;
+}
+
+}  // namespace ocslam::replay

@@ -1,0 +1,52 @@
+#pragma once
+// Monte-Carlo studies (the paper's Tables I-II): M runs of a simulated scenario, every
+// estimator on the same data of each run, runs spread over threads. Results are folded into
+// the accumulators strictly in run order, so they are identical whatever the thread count.
+// Run i simulates with seed runSeed(seed, i); the map is the scenario's fixed map_seed.
+
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "ocslam/core/recording.h"
+#include "ocslam/estimators/estimator.h"
+#include "ocslam/eval/truth_metrics.h"
+
+namespace ocslam::replay {
+
+struct MonteCarloOptions {
+  int runs = 50;
+  std::uint64_t seed = 1;
+  int threads = 1;
+  /// Run indices [first_run, first_run + runs) (shards of a bigger study).
+  int first_run = 0;
+  estimators::EstimatorOptions estimator;
+  /// Called after each folded run with (runs done, runs total); from a worker thread.
+  std::function<void(int, int)> progress;
+};
+
+struct MonteCarloEstimatorResult {
+  std::string name;
+  eval::MonteCarloAccumulator accumulator;
+  double cpu_time_s = 0;  ///< total over runs (thread CPU time of the estimator calls)
+  long long outliers_rejected = 0;
+  long long cholesky_jitters = 0;
+};
+
+struct MonteCarloResult {
+  std::vector<MonteCarloEstimatorResult> estimators;
+  std::vector<double> step_times;  ///< t of every pose (from run 0)
+  double wall_time_s = 0;
+  int runs = 0;
+};
+
+/// The seed of run i of a study with seed `seed` (splitmix64 of both).
+std::uint64_t runSeed(std::uint64_t seed, int run);
+
+/// Runs the study. `simulate_run(seed)` produces the recording of one run.
+MonteCarloResult runMonteCarlo(const std::function<core::Recording(std::uint64_t)>& simulate_run,
+                               const std::vector<std::string>& estimator_names,
+                               const MonteCarloOptions& options);
+
+}  // namespace ocslam::replay
