@@ -428,8 +428,15 @@ TEST(Simulator, CheckedInIndoorRecordingIsWhatTheSimulatorWrites) {
   // data/indoor.clog = ocslam-simulate --scenario indoor --seed 1 (data/README.md).
   const std::string path = testing::sourceDir() + "/data/indoor.clog";
   ASSERT_TRUE(std::filesystem::exists(path));
-  EXPECT_EQ(testing::readFile(path), io::cornerLogText(sim::simulate(sim::IndoorScenario(), 1)))
-      << "regenerate data/indoor.clog (data/README.md) after changing the simulator";
+  const std::string checked_in = testing::readFile(path);
+  const std::string simulated = io::cornerLogText(sim::simulate(sim::IndoorScenario(), 1));
+  if (checked_in != simulated) {  // report the first differing line, not 850 kB of text
+    std::size_t at = 0;
+    while (at < checked_in.size() && at < simulated.size() && checked_in[at] == simulated[at]) ++at;
+    const std::size_t line = 1 + std::count(checked_in.begin(), checked_in.begin() + at, '\n');
+    ADD_FAILURE() << "data/indoor.clog differs from the simulator's output from line " << line
+                  << ": regenerate it (data/README.md) after changing the simulator";
+  }
   const core::Recording rec = io::loadCornerLog(path);
   EXPECT_EQ(rec.steps.size(), 2377u);
   EXPECT_EQ(rec.known.size(), 20u);

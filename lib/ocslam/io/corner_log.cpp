@@ -78,7 +78,7 @@ class CornerLogParser {
   void readFormatLine() {
     if (!in_.next())
       throw InputError(
-          in_.path(), std::max(1, in_.lineNumber()),
+          in_.path(), in_.lineNumber() + 1,
           "end of file: expected '" + std::string(kCornerLogFormatLine) + "' as the first record");
     const auto& tok = in_.tokens();
     if (tok[0] != "FORMAT")
@@ -213,7 +213,7 @@ class CornerLogParser {
 
   void finish() {
     if (rec_.steps.empty())
-      throw InputError(in_.path(), std::max(1, in_.lineNumber()),
+      throw InputError(in_.path(), in_.lineNumber() + 1,
                        "end of file without any ODOM record (expected at least one pose)");
     if (truth_count_ == 0) return;
     for (std::size_t k = 0; k < rec_.steps.size(); ++k)

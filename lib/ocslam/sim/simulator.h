@@ -10,7 +10,7 @@
 //     sv = sigma / sqrt(2), sw = sqrt(2) sigma / a (written to ODOM, Q = diag(sv^2, sw^2));
 //   * every landmark in the sensor's field of view gives one range-bearing measurement per pose,
 //     z = h(x_R, p_L) + n, n ~ N(0, diag(sr^2, sb^2)), bearing wrapped to (-pi, pi]; a noisy range
-//     <= 0 (more than 5 sigma below a range >= min_range in both default scenarios) is redrawn;
+//     <= 0 (at least 9 sigma below the true range in both default scenarios) is redrawn;
 //   * pose k is at time k dt; the last pose also gets an ODOM line (the next command, measured),
 //     whose velocities no estimator applies; measurements are taken at every pose, pose 0 too;
 //   * the initial estimate is the true start pose (0, 0, 0) with START sigmas
@@ -18,11 +18,11 @@
 //
 // Randomness: std::mt19937_64 and std::normal_distribution / std::uniform_real_distribution,
 // deterministic for a seed on one platform (the distributions are implementation-defined, so
-// another standard library may give other numbers). Two independent streams, each seeded with
-// std::seed_seq{low 32 bits, high 32 bits, stream tag}: the map stream (map_seed: landmark
-// positions, the KNOWN subset; one fixed map for all runs of a study) and the noise stream
-// (seed: odometry and measurement noise). Per pose the noise stream is drawn in a fixed order:
-// right wheel, left wheel, then (range, bearing) for each visible landmark by increasing id.
+// another standard library may give other numbers). Independent streams, each seeded with
+// std::seed_seq{low 32 bits, high 32 bits, stream tag}: from map_seed the map stream (landmark
+// positions) and the KNOWN-subset stream (one fixed map for all runs of a study), from seed the
+// noise stream (odometry and measurement noise). Per pose the noise stream is drawn in a fixed
+// order: right wheel, left wheel, then (range, bearing) for each visible landmark by id.
 //
 // Landmark ids are 0..M-1; truth_landmarks holds every landmark (observed or not).
 // Invalid parameters throw std::invalid_argument.
