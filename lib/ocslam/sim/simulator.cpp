@@ -133,7 +133,7 @@ core::Recording generate(const World& world, std::uint64_t seed) {
       obs.z.resize(2);
       if (world.noise) {
         double range = 0.0;
-        do {  // a non-positive range cannot be written (and is > 5 sigma away): redraw
+        do {  // a range <= 0 cannot be written (>= 9 sigma away by default): redraw
           range = resolution(z_true(0) + sr * gauss(rng));
         } while (!(range > 0.0));
         const double bearing = resolution.angle(core::wrapAngle(z_true(1) + sb * gauss(rng)));
