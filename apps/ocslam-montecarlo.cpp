@@ -122,6 +122,8 @@ int main(int argc, char** argv) {
       r.cpu_time_s = e.cpu_time_s;
       r.outliers_rejected = e.outliers_rejected;
       r.cholesky_jitters = e.cholesky_jitters;
+      r.failed_runs = e.failed_runs;
+      r.scored = e.accumulator.runs() > 0;
       rows.push_back(r);
     }
     char head[256];
@@ -146,6 +148,8 @@ int main(int argc, char** argv) {
         f.erase("final_pose");
         f.erase("landmarks_mapped");
         f["cpu_time_per_run_s"] = r.cpu_time_s / result.runs;
+        f["failed_runs"] = r.failed_runs;
+        f.erase("failure");
         j["filters"].push_back(f);
       }
       // wall time and thread count vary between runs of the same study; everything else is

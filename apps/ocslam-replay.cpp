@@ -1,5 +1,7 @@
 // ocslam-replay: replays a recording through the listed estimators and prints a table like the
-// paper's Tables I/III (estimators as columns), with JSON and per-step CSV beside it.
+// paper's Tables I, III and IV (estimators as columns, metrics as rows, total CPU time last),
+// with JSON and per-step CSV beside it. Scores against the recording's TRUTH, a batch-MAP
+// reference (--reference) or GPS (--gps).
 
 #include <spdlog/spdlog.h>
 
@@ -8,9 +10,12 @@
 #include <iostream>
 
 #include "ocslam/app/app_main.h"
+#include "ocslam/batch/map_reference.h"
 #include "ocslam/estimators/estimator_factory.h"
+#include "ocslam/eval/reference.h"
 #include "ocslam/io/atomic_file.h"
-#include "ocslam/io/corner_log.h"
+#include "ocslam/io/dataset.h"
+#include "ocslam/io/position_fixes.h"
 #include "ocslam/replay/evaluation.h"
 
 namespace po = boost::program_options;
@@ -18,24 +23,47 @@ using namespace ocslam;
 
 int main(int argc, char** argv) {
   return app::runMain("ocslam-replay", [&]() -> int {
-    std::string input, filters, json_path, out_dir;
+    std::string input, format = "auto", filters, json_path, out_dir, reference_path, gps_path,
+                noise = "covariance", landmarks = "auto";
+    double gps_max_dt = 0.1, gps_max_gap = 0.5;
+    int max_poses = -1;
+    io::DatasetOptions data_opt;
     estimators::EstimatorOptions est_opt;
     po::options_description desc(
         "ocslam-replay: replay a recording through SLAM estimators and score them\n\n"
-        "Usage: ocslam-replay --input FILE [--filters LIST] [--json OUT] [--out-dir DIR]\n\n"
+        "Usage: ocslam-replay --input FILE|DIR [--format F] [--filters LIST] [--reference REF]\n"
+        "                     [--gps FILE] [--json OUT] [--out-dir DIR]\n\n"
         "Options");
     desc.add_options()("help,h", "print this help")(
-        "input,i", po::value(&input), "recording to replay (corner-log 1)")(
+        "input,i", po::value(&input), "recording to replay (file or dataset folder)")(
+        "format", po::value(&format)->default_value("auto"),
+        "corner-log | victoria-isam | victoria-raw | mrclam | auto (detected)")(
         "filters,f", po::value(&filters)->default_value("all"),
         "estimators, comma separated: ideal-ekf std-ekf fej-ekf oc-ekf std-ukf oc-ukf full-ukf, "
         "or 'all' (every one the input supports; ideal-ekf needs TRUTH lines)")(
+        "reference,r", po::value(&reference_path),
+        "score against this batch-MAP reference (ocslam-map --out) instead of TRUTH")(
+        "gps", po::value(&gps_path),
+        "score positions against GPS fixes (t x y per line); 'dataset' uses the dataset's own "
+        "GPS (Victoria Park raw, the default there when no --reference is given)")(
+        "gps-max-dt", po::value(&gps_max_dt)->default_value(0.1),
+        "s: a step is scored only if a GPS fix is this close in time")(
+        "gps-max-gap", po::value(&gps_max_gap)->default_value(0.5),
+        "s: interpolate only between fixes at most this far apart (longer gaps are skipped)")(
+        "landmarks", po::value(&landmarks)->default_value("auto"),
+        "landmarks scored against a MAP reference: known (the KNOWN corners only, as the "
+        "paper's Table III), all, or auto (known when the recording has KNOWN lines)")(
+        "noise", po::value(&noise)->default_value("covariance"),
+        "Victoria Park graph noise numbers: covariance (victoria_park.txt) or sqrt-information "
+        "(iSAM's copy)")("robot", po::value(&data_opt.mrclam.robot)->default_value(1),
+                         "MRCLAM robot (1-5)")(
+        "max-poses", po::value(&max_poses), "keep only the first N poses / scans")(
         "json,j", po::value(&json_path), "write the results as JSON to this file")(
         "out-dir,o", po::value(&out_dir),
         "write per-step robot estimates and covariances, one CSV per estimator, to this folder")(
         "gate", po::bool_switch(&est_opt.gate), "reject outliers by a chi-square Mahalanobis gate")(
         "gate-probability", po::value(&est_opt.gate_probability)->default_value(0.997),
-        "probability of the gate's chi-square quantile")(
-        "quiet,q", "print only the table");
+        "probability of the gate's chi-square quantile")("quiet,q", "print only the table");
     po::variables_map vm;
     po::store(po::parse_command_line(argc, argv, desc), vm);
     po::notify(vm);
@@ -46,28 +74,85 @@ int main(int argc, char** argv) {
     if (input.empty()) throw app::UsageError("--input is required");
     if (vm.count("quiet")) spdlog::set_level(spdlog::level::warn);
     io::registerInputPath(input);
+    if (!reference_path.empty()) io::registerInputPath(reference_path);
+    if (!gps_path.empty() && gps_path != "dataset") io::registerInputPath(gps_path);
 
-    const core::Recording rec = io::loadCornerLog(input);
+    const auto noise_format = io::noiseFormatFromName(noise);
+    if (!noise_format) throw app::UsageError("--noise must be covariance or sqrt-information");
+    data_opt.victoria_graph.noise = *noise_format;
+    if (max_poses > 0) {
+      data_opt.victoria_graph.max_poses = max_poses;
+      data_opt.victoria_raw.max_scans = max_poses;
+      data_opt.mrclam.max_poses = max_poses;
+    }
+    const io::DatasetFormat fmt =
+        format == "auto" ? io::detectDatasetFormat(input) : io::datasetFormatFromName(format);
+    io::Dataset data = io::loadDataset(input, fmt, data_opt);
+    core::Recording& rec = data.recording;
+    if (max_poses > 0 && fmt == io::DatasetFormat::kCornerLog &&
+        rec.steps.size() > static_cast<std::size_t>(max_poses)) {
+      rec.steps.resize(max_poses);
+      if (!rec.truth.empty()) rec.truth.resize(max_poses);
+    }
+
+    // The reference, in order of precedence: --reference, --gps, TRUTH.
+    eval::Reference reference;
+    bool scored = false;
+    if (!reference_path.empty()) {
+      const batch::MapReference ref = batch::loadMapReference(reference_path);
+      std::vector<int> ids;
+      const bool known_only =
+          landmarks == "known" || (landmarks == "auto" && !rec.known.empty());
+      if (landmarks != "known" && landmarks != "all" && landmarks != "auto")
+        throw app::UsageError("--landmarks must be known, all or auto");
+      if (known_only)
+        for (const auto& [id, k] : rec.known) ids.push_back(id);
+      if (known_only && ids.empty()) throw app::UsageError("--landmarks known: no KNOWN lines");
+      std::vector<core::Pose2> poses;
+      for (const batch::ReferencePose& p : ref.poses) poses.push_back(p.x);
+      if (poses.size() > rec.steps.size()) poses.resize(rec.steps.size());  // --max-poses
+      std::map<int, Eigen::Vector2d> lms;
+      for (const auto& [id, l] : ref.landmarks) lms[id] = l.p;
+      reference = eval::trajectoryReference(rec, poses, lms, ids);
+      scored = true;
+    } else if (!gps_path.empty() ||
+               (fmt == io::DatasetFormat::kVictoriaRaw && !data.gps.empty())) {
+      const auto fixes = gps_path.empty() || gps_path == "dataset"
+                             ? data.gps
+                             : io::loadPositionFixes(gps_path);
+      if (fixes.empty()) throw app::UsageError("--gps dataset: this dataset has no GPS");
+      reference = eval::gpsReference(rec, fixes, gps_max_dt, gps_max_gap);
+      scored = true;
+    } else if (rec.hasTruth()) {
+      reference = eval::truthReference(rec);
+      scored = true;
+    }
+
     const auto names = estimators::parseEstimatorList(filters, rec.hasTruth());
     if (!out_dir.empty()) std::filesystem::create_directories(out_dir);
-    spdlog::info("{}: {} poses, {} landmarks, {} measurements{}", input, rec.steps.size(),
-                 rec.landmarkCount(), rec.measurementCount(), rec.hasTruth() ? ", with truth" : "");
+    spdlog::info("{} ({}): {} poses, {} landmarks, {} measurements; reference: {}", input,
+                 io::datasetFormatName(fmt), rec.steps.size(), rec.landmarkCount(),
+                 rec.measurementCount(), scored ? reference.kind : "none");
+    if (scored)
+      spdlog::info("{} of {} poses have a reference pose", reference.validCount(),
+                   rec.steps.size());
 
     std::vector<eval::EstimatorReport> reports;
     std::vector<replay::EstimatorRun> runs;
     for (const std::string& name : names) {
       spdlog::info("running {} ...", name);
-      runs.push_back(replay::runAndScore(rec, name, est_opt));
+      runs.push_back(replay::runAndScore(rec, name, est_opt, scored ? &reference : nullptr));
       reports.push_back(runs.back().report);
     }
-    std::cout << eval::formatTable(
-        std::string("Replay of ") + input + (rec.hasTruth() ? " (scored against TRUTH)" : ""),
-        reports);
+    std::string title = "Replay of " + input;
+    if (scored) title += " (scored against " + reference.kind + ")";
+    std::cout << eval::formatTable(title, reports);
 
     if (!json_path.empty()) {
       nlohmann::json j;
       j["input"] = input;
-      j["reference"] = rec.hasTruth() ? nlohmann::json("truth") : nlohmann::json(nullptr);
+      j["format"] = io::datasetFormatName(fmt);
+      j["reference"] = scored ? nlohmann::json(reference.kind) : nlohmann::json(nullptr);
       j["poses"] = rec.steps.size();
       j["landmarks"] = rec.landmarkCount();
       j["measurements"] = rec.measurementCount();
@@ -77,7 +162,8 @@ int main(int argc, char** argv) {
     }
     if (!out_dir.empty())
       for (const auto& run : runs)
-        replay::writeTrajectoryCsv(out_dir + "/" + run.report.name + ".csv", run, rec);
+        replay::writeTrajectoryCsv(out_dir + "/" + run.report.name + ".csv", run,
+                                   scored ? &reference : nullptr);
     return app::kExitOk;
   });
 }

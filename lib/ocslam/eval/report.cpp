@@ -44,9 +44,13 @@ std::string formatTable(const std::string& title, const std::vector<EstimatorRep
   line("Robot position RMSE (m)",
        [&](const EstimatorReport& r) { return scored(r, r.errors.robot_position_rmse_m, 4); });
   line("Robot heading RMSE (rad)",
-       [&](const EstimatorReport& r) { return scored(r, r.errors.robot_heading_rmse_rad, 4); });
+       [&](const EstimatorReport& r) {
+         return r.errors.has_heading ? scored(r, r.errors.robot_heading_rmse_rad, 4) : "-";
+       });
   line("Robot pose NEES",
-       [&](const EstimatorReport& r) { return scored(r, r.errors.robot_pose_nees, 4); });
+       [&](const EstimatorReport& r) {
+         return r.errors.has_heading ? scored(r, r.errors.robot_pose_nees, 4) : "-";
+       });
   line("Landmark position RMSE (m)", [&](const EstimatorReport& r) {
     return r.scored && r.errors.has_landmarks ? cell(r.errors.landmark_position_rmse_m, 4) : "-";
   });
@@ -58,6 +62,13 @@ std::string formatTable(const std::string& title, const std::vector<EstimatorRep
   });
   line("Outliers rejected",
        [](const EstimatorReport& r) { return std::to_string(r.outliers_rejected); });
+  bool any_failure = false;
+  for (const EstimatorReport& r : rows) any_failure |= r.failure_step >= 0 || r.failed_runs > 0;
+  if (any_failure)
+    line("Numerical failure", [](const EstimatorReport& r) {
+      if (r.failed_runs > 0) return std::to_string(r.failed_runs) + " runs";
+      return r.failure_step >= 0 ? "step " + std::to_string(r.failure_step) : std::string("-");
+    });
   line("Total CPU time (s)", [](const EstimatorReport& r) { return cell(r.cpu_time_s, 4); });
   rule();
   return out.str();
@@ -69,14 +80,19 @@ nlohmann::json toJson(const EstimatorReport& r) {
   auto num = [&](bool ok, double v) { return ok ? nlohmann::json(v) : nlohmann::json(nullptr); };
   const bool lm = r.scored && r.errors.has_landmarks;
   j["robot_position_rmse_m"] = num(r.scored, r.errors.robot_position_rmse_m);
-  j["robot_heading_rmse_rad"] = num(r.scored, r.errors.robot_heading_rmse_rad);
-  j["robot_pose_nees"] = num(r.scored, r.errors.robot_pose_nees);
+  const bool pose = r.scored && r.errors.has_heading;
+  j["robot_heading_rmse_rad"] = num(pose, r.errors.robot_heading_rmse_rad);
+  j["robot_pose_nees"] = num(pose, r.errors.robot_pose_nees);
+  j["scored_poses"] = r.scored ? nlohmann::json(r.errors.scored_steps) : nlohmann::json(nullptr);
   j["landmark_position_rmse_m"] = num(lm, r.errors.landmark_position_rmse_m);
   j["landmark_position_nees"] = num(lm, r.errors.landmark_position_nees);
   j["cpu_time_s"] = r.cpu_time_s;
   j["final_pose"] = {r.final_pose(0), r.final_pose(1), r.final_pose(2)};
   j["outliers_rejected"] = r.outliers_rejected;
   j["cholesky_jitters"] = r.cholesky_jitters;
+  j["failure"] = r.failure_step >= 0
+                     ? nlohmann::json{{"step", r.failure_step}, {"reason", r.failure_reason}}
+                     : nlohmann::json(nullptr);
   j["landmarks_mapped"] =
       r.landmarks_mapped >= 0 ? nlohmann::json(r.landmarks_mapped) : nlohmann::json(nullptr);
   return j;

@@ -21,6 +21,9 @@ struct EstimatorReport {
   long long outliers_rejected = 0;
   long long cholesky_jitters = 0;
   int landmarks_mapped = -1;  ///< -1: not applicable (Monte-Carlo summaries)
+  int failure_step = -1;      ///< first step that failed the numerical health checks
+  std::string failure_reason;
+  int failed_runs = 0;        ///< Monte-Carlo: runs with a numerical failure (left out)
 };
 
 /// The human table. `title` is printed above it.

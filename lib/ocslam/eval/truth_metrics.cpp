@@ -15,24 +15,26 @@ void poseErrors(const core::Pose2& truth, const core::Pose2& est, const Eigen::M
   *nees = e.dot(P.ldlt().solve(e));
 }
 
-TruthScorer::TruthScorer(const std::vector<core::Pose2>& truth,
-                         const std::map<int, Eigen::Vector2d>& landmarks,
-                         std::vector<int> landmark_ids)
-    : truth_(truth), landmarks_(landmarks), ids_(std::move(landmark_ids)) {
+ReferenceScorer::ReferenceScorer(const Reference& reference)
+    : ref_(reference), ids_(reference.scored_landmarks) {
   if (ids_.empty())
-    for (const auto& [id, p] : landmarks_) ids_.push_back(id);
-  const std::size_t n = truth_.size();
+    for (const auto& [id, p] : ref_.landmarks) ids_.push_back(id);
+  const std::size_t n = ref_.poses.size();
+  errors_.valid.reserve(n);
   for (auto* v : {&errors_.position_sq, &errors_.heading_sq, &errors_.pose_nees,
                   &errors_.landmark_sq, &errors_.landmark_nees})
     v->reserve(n);
   errors_.landmark_count.reserve(n);
 }
 
-void TruthScorer::score(int step, const estimators::SlamState& state) {
-  if (step < 0 || step >= static_cast<int>(truth_.size()))
-    throw std::out_of_range("no true pose for this step");
-  double psq, hsq, nees;
-  poseErrors(truth_[step], state.robot(), state.robotCov(), &psq, &hsq, &nees);
+void ReferenceScorer::score(int step, const estimators::SlamState& state) {
+  if (step < 0 || step >= static_cast<int>(ref_.poses.size()))
+    throw std::out_of_range("no reference pose for this step");
+  double psq = 0, hsq = 0, nees = 0;
+  const bool valid = ref_.validAt(step);
+  if (valid) poseErrors(ref_.poses[step], state.robot(), state.robotCov(), &psq, &hsq, &nees);
+  if (!ref_.has_heading) hsq = nees = 0;
+  errors_.valid.push_back(valid ? 1 : 0);
   errors_.position_sq.push_back(psq);
   errors_.heading_sq.push_back(hsq);
   errors_.pose_nees.push_back(nees);
@@ -41,8 +43,8 @@ void TruthScorer::score(int step, const estimators::SlamState& state) {
   for (int id : ids_) {
     const int slot = state.slotOf(id);
     if (slot < 0) continue;
-    const auto it = landmarks_.find(id);
-    if (it == landmarks_.end()) continue;
+    const auto it = ref_.landmarks.find(id);
+    if (it == ref_.landmarks.end()) continue;
     const Eigen::Vector2d e = it->second - state.landmark(slot);
     lsq += e.squaredNorm();
     lnees += e.dot(Eigen::Matrix2d(state.landmarkCov(slot)).ldlt().solve(e));
@@ -58,20 +60,26 @@ ErrorSummary summarizeRun(const PerStepErrors& e) {
   const std::size_t n = e.size();
   if (n == 0) return s;
   double p = 0, h = 0, ne = 0, l = 0, ln = 0;
-  std::size_t lk = 0;
+  std::size_t lk = 0, pk = 0;
   for (std::size_t k = 0; k < n; ++k) {
-    p += e.position_sq[k];
-    h += e.heading_sq[k];
-    ne += e.pose_nees[k];
+    if (e.valid.empty() || e.valid[k]) {
+      p += e.position_sq[k];
+      h += e.heading_sq[k];
+      ne += e.pose_nees[k];
+      ++pk;
+    }
     if (e.landmark_count[k] > 0) {
       l += e.landmark_sq[k];
       ln += e.landmark_nees[k];
       ++lk;
     }
   }
-  s.robot_position_rmse_m = std::sqrt(p / n);
-  s.robot_heading_rmse_rad = std::sqrt(h / n);
-  s.robot_pose_nees = ne / n;
+  s.scored_steps = pk;
+  if (pk) {
+    s.robot_position_rmse_m = std::sqrt(p / pk);
+    s.robot_heading_rmse_rad = std::sqrt(h / pk);
+    s.robot_pose_nees = ne / pk;
+  }
   s.has_landmarks = lk > 0;
   if (lk) {
     s.landmark_position_rmse_m = std::sqrt(l / lk);
@@ -88,6 +96,8 @@ void MonteCarloAccumulator::add(const PerStepErrors& run) {
   } else if (n != pos_sq_.size()) {
     throw std::invalid_argument("Monte-Carlo runs must have the same number of steps");
   }
+  for (char v : run.valid)
+    if (!v) throw std::invalid_argument("Monte-Carlo runs need a reference pose at every step");
   for (std::size_t k = 0; k < n; ++k) {
     pos_sq_[k] += run.position_sq[k];
     head_sq_[k] += run.heading_sq[k];
@@ -147,6 +157,7 @@ ErrorSummary MonteCarloAccumulator::summary() const {
       ++lk;
     }
   }
+  s.scored_steps = n;
   s.robot_position_rmse_m = p / n;
   s.robot_heading_rmse_rad = h / n;
   s.robot_pose_nees = e / n;

@@ -13,12 +13,14 @@
 
 #include "ocslam/core/pose2.h"
 #include "ocslam/estimators/slam_state.h"
+#include "ocslam/eval/reference.h"
 
 namespace ocslam::eval {
 
 /// Per-step errors of one run. Landmark entries are NaN-free; lm_count[k] = 0 means no scored
 /// landmark was mapped at step k.
 struct PerStepErrors {
+  std::vector<char> valid;  ///< 1 where the step has a reference pose
   std::vector<double> position_sq, heading_sq, pose_nees;
   std::vector<double> landmark_sq, landmark_nees;  ///< means over the scored mapped landmarks
   std::vector<int> landmark_count;
@@ -30,20 +32,20 @@ struct ErrorSummary {
   double robot_position_rmse_m = 0, robot_heading_rmse_rad = 0, robot_pose_nees = 0;
   double landmark_position_rmse_m = 0, landmark_position_nees = 0;
   bool has_landmarks = false;
+  bool has_heading = true;  ///< false when the reference has positions only (GPS)
+  std::size_t scored_steps = 0;
 };
 
-/// Scores a state against true poses and landmark positions after each step.
-class TruthScorer {
+/// Scores a state against a Reference after each step: pose errors where the reference has a
+/// pose, landmark errors for the reference's scored landmarks that the state has mapped.
+class ReferenceScorer {
  public:
-  /// `landmark_ids`: the landmarks to score (empty: every landmark with a true position).
-  TruthScorer(const std::vector<core::Pose2>& truth, const std::map<int, Eigen::Vector2d>& landmarks,
-              std::vector<int> landmark_ids = {});
+  explicit ReferenceScorer(const Reference& reference);
   void score(int step, const estimators::SlamState& state);
   const PerStepErrors& errors() const { return errors_; }
 
  private:
-  const std::vector<core::Pose2>& truth_;
-  const std::map<int, Eigen::Vector2d>& landmarks_;
+  const Reference& ref_;
   std::vector<int> ids_;
   PerStepErrors errors_;
 };

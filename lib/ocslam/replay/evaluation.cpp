@@ -1,29 +1,48 @@
 #include "ocslam/replay/evaluation.h"
 
 #include <cstdio>
+#include <optional>
 
 #include "ocslam/estimators/estimator_factory.h"
+#include "ocslam/estimators/state_health.h"
 #include "ocslam/io/atomic_file.h"
 
 namespace ocslam::replay {
 
 EstimatorRun runAndScore(const core::Recording& recording, const std::string& name,
-                         const estimators::EstimatorOptions& options) {
+                         const estimators::EstimatorOptions& options,
+                         const eval::Reference* reference, int health_interval) {
   EstimatorRun run;
   auto est = estimators::makeEstimator(name, options);
-  const bool scored = recording.hasTruth();
-  if (scored) {
-    eval::TruthScorer scorer(recording.truth, recording.truth_landmarks);
-    run.result = replay(recording, *est,
-                        [&](int k, const estimators::SlamState& s) { scorer.score(k, s); });
-    run.errors = scorer.errors();
-  } else {
-    run.result = replay(recording, *est);
+  eval::Reference truth;
+  if (!reference && recording.hasTruth()) {
+    truth = eval::truthReference(recording);
+    reference = &truth;
   }
+  const bool scored = reference != nullptr;
+  std::optional<eval::ReferenceScorer> scorer;
+  if (scored) scorer.emplace(*reference);
+  const int last = static_cast<int>(recording.steps.size()) - 1;
+  run.result = replay(recording, *est, [&](int k, const estimators::SlamState& s) {
+    if (run.failure_step >= 0) return;  // failed earlier: nothing more is scored
+    const bool full = health_interval > 0 && (k % health_interval == 0 || k == last);
+    if (auto problem = estimators::checkStateHealth(s, full)) {
+      run.failure_step = k;
+      run.failure_reason = *problem;
+      return;
+    }
+    if (scorer) scorer->score(k, s);
+  });
+  if (scorer) run.errors = scorer->errors();
   eval::EstimatorReport& r = run.report;
   r.name = name;
-  r.scored = scored;
-  if (scored) r.errors = eval::summarizeRun(run.errors);
+  r.failure_step = run.failure_step;
+  r.failure_reason = run.failure_reason;
+  r.scored = scored && run.failure_step < 0;
+  if (r.scored) {
+    r.errors = eval::summarizeRun(run.errors);
+    r.errors.has_heading = reference->has_heading;
+  }
   r.cpu_time_s = run.result.cpu_time_s;
   if (!run.result.trajectory.empty()) r.final_pose = run.result.trajectory.back().x;
   r.outliers_rejected = run.result.counters.outliers_rejected;
@@ -33,12 +52,12 @@ EstimatorRun runAndScore(const core::Recording& recording, const std::string& na
 }
 
 void writeTrajectoryCsv(const std::string& path, const EstimatorRun& run,
-                        const core::Recording& recording) {
+                        const eval::Reference* reference) {
   io::AtomicFile f(path);
   std::ostream& out = f.stream();
-  const bool scored = !run.errors.position_sq.empty();
+  const bool scored = reference && !run.errors.position_sq.empty();
   out << "step,t,x,y,phi,P_xx,P_xy,P_xphi,P_yy,P_yphi,P_phiphi";
-  if (scored) out << ",true_x,true_y,true_phi,position_sq_error,heading_sq_error,pose_nees";
+  if (scored) out << ",ref_x,ref_y,ref_phi,position_sq_error,heading_sq_error,pose_nees";
   out << "\n";
   char buf[512];
   for (std::size_t k = 0; k < run.result.trajectory.size(); ++k) {
@@ -47,11 +66,13 @@ void writeTrajectoryCsv(const std::string& path, const EstimatorRun& run,
                   k, s.t, s.x(0), s.x(1), s.x(2), s.P(0, 0), s.P(0, 1), s.P(0, 2), s.P(1, 1),
                   s.P(1, 2), s.P(2, 2));
     out << buf;
-    if (scored) {
-      const core::Pose2& xt = recording.truth[k];
+    if (scored && reference->validAt(k)) {
+      const core::Pose2& xt = reference->poses[k];
       std::snprintf(buf, sizeof buf, ",%.17g,%.17g,%.17g,%.17g,%.17g,%.17g", xt(0), xt(1), xt(2),
                     run.errors.position_sq[k], run.errors.heading_sq[k], run.errors.pose_nees[k]);
       out << buf;
+    } else if (scored) {
+      out << ",,,,,,";
     }
     out << "\n";
   }

@@ -17,16 +17,23 @@ struct EstimatorRun {
   ReplayResult result;
   eval::PerStepErrors errors;  ///< empty when the recording has no truth
   eval::EstimatorReport report;
+  int failure_step = -1;  ///< first step whose state failed the health checks (-1: none)
+  std::string failure_reason;
 };
 
-/// Replays `recording` through the estimator `name`, scoring every step against TRUTH when the
-/// recording has it (all landmarks with a true position are scored).
+/// Replays `recording` through the estimator `name`, scoring every step against `reference`
+/// (nullptr: the recording's TRUTH when it has one, else no scoring). The state's health is
+/// checked after every step (cheap checks) and fully every `health_interval` steps and at the
+/// last step (estimators::checkStateHealth); at the first failure scoring stops, the failure
+/// is reported and the run counts as unscored.
 EstimatorRun runAndScore(const core::Recording& recording, const std::string& name,
-                         const estimators::EstimatorOptions& options);
+                         const estimators::EstimatorOptions& options,
+                         const eval::Reference* reference = nullptr, int health_interval = 100);
 
 /// Writes the per-step robot estimates (t, x, y, phi, the 6 entries of the upper triangle of
-/// the 3x3 covariance, and the errors/NEES when scored) as CSV, atomically.
+/// the 3x3 covariance, and the reference pose, errors and NEES when scored; empty fields at
+/// steps without a reference) as CSV, atomically.
 void writeTrajectoryCsv(const std::string& path, const EstimatorRun& run,
-                        const core::Recording& recording);
+                        const eval::Reference* reference);
 
 }  // namespace ocslam::replay

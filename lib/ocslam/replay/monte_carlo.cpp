@@ -16,6 +16,7 @@ struct RunOutput {
   std::vector<eval::PerStepErrors> errors;  // per estimator
   std::vector<double> cpu;
   std::vector<long long> outliers, jitters;
+  std::vector<char> failed;
   std::vector<double> times;
 };
 
@@ -34,7 +35,7 @@ MonteCarloResult runMonteCarlo(const std::function<core::Recording(std::uint64_t
   const auto wall0 = std::chrono::steady_clock::now();
   MonteCarloResult result;
   result.runs = options.runs;
-  for (const std::string& n : names) result.estimators.push_back({n, {}, 0, 0, 0});
+  for (const std::string& n : names) result.estimators.push_back({n, {}, 0, 0, 0, 0});
 
   std::atomic<int> next{0};
   std::mutex mutex;
@@ -45,7 +46,10 @@ MonteCarloResult runMonteCarlo(const std::function<core::Recording(std::uint64_t
   auto fold = [&](RunOutput&& out) {  // called with the mutex held, in run order
     for (std::size_t e = 0; e < names.size(); ++e) {
       MonteCarloEstimatorResult& r = result.estimators[e];
-      r.accumulator.add(out.errors[e]);
+      if (out.failed[e])
+        ++r.failed_runs;  // a diverged run is counted, not averaged in
+      else
+        r.accumulator.add(out.errors[e]);
       r.cpu_time_s += out.cpu[e];
       r.outliers_rejected += out.outliers[e];
       r.cholesky_jitters += out.jitters[e];
@@ -66,6 +70,7 @@ MonteCarloResult runMonteCarlo(const std::function<core::Recording(std::uint64_t
           out.cpu.push_back(run.result.cpu_time_s);
           out.outliers.push_back(run.result.counters.outliers_rejected);
           out.jitters.push_back(run.result.counters.cholesky_jitters);
+          out.failed.push_back(run.failure_step >= 0);
         }
         for (const core::Step& s : rec.steps) out.times.push_back(s.t);
         std::lock_guard<std::mutex> lock(mutex);

@@ -32,6 +32,9 @@ struct MonteCarloEstimatorResult {
   double cpu_time_s = 0;  ///< total over runs (thread CPU time of the estimator calls)
   long long outliers_rejected = 0;
   long long cholesky_jitters = 0;
+  /// Runs whose state failed the numerical health checks (diverged); they are left out of the
+  /// averages and counted here.
+  int failed_runs = 0;
 };
 
 struct MonteCarloResult {

@@ -1,0 +1,35 @@
+#include "ocslam/estimators/state_health.h"
+
+#include <Eigen/Cholesky>
+#include <cmath>
+#include <sstream>
+
+namespace ocslam::estimators {
+
+std::optional<std::string> checkStateHealth(const SlamState& state, bool full) {
+  const auto Prr = state.robotCov();
+  if (!state.robot().allFinite()) return std::string("robot estimate is not finite");
+  if (!Prr.allFinite()) return std::string("robot covariance is not finite");
+  for (int i = 0; i < 3; ++i)
+    if (Prr(i, i) < 0) return std::string("negative robot variance");
+  if (!full) return std::nullopt;
+  const auto P = state.cov();
+  if (!state.mean().allFinite()) return std::string("state estimate is not finite");
+  if (!P.allFinite()) return std::string("covariance is not finite");
+  const double scale = P.diagonal().cwiseAbs().maxCoeff();
+  for (int i = 0; i < P.rows(); ++i)
+    if (P(i, i) < 0) return "negative variance at state index " + std::to_string(i);
+  if ((P - P.transpose()).cwiseAbs().maxCoeff() > 1e-9 * scale)
+    return std::string("covariance is not symmetric");
+  const Eigen::LDLT<Eigen::MatrixXd> ldlt(P);
+  if (ldlt.info() != Eigen::Success) return std::string("covariance factorisation failed");
+  const double min_pivot = ldlt.vectorD().minCoeff();
+  if (min_pivot < -1e-9 * scale) {
+    std::ostringstream s;
+    s << "covariance is not positive semi-definite (LDLT pivot " << min_pivot << ")";
+    return s.str();
+  }
+  return std::nullopt;
+}
+
+}  // namespace ocslam::estimators

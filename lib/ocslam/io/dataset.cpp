@@ -1,0 +1,74 @@
+#include "ocslam/io/dataset.h"
+
+#include <filesystem>
+#include <stdexcept>
+
+#include "ocslam/io/corner_log.h"
+#include "ocslam/io/line_reader.h"
+
+namespace ocslam::io {
+
+const char* datasetFormatName(DatasetFormat f) {
+  switch (f) {
+    case DatasetFormat::kCornerLog:
+      return "corner-log";
+    case DatasetFormat::kVictoriaIsam:
+      return "victoria-isam";
+    case DatasetFormat::kVictoriaRaw:
+      return "victoria-raw";
+    case DatasetFormat::kMrclam:
+      return "mrclam";
+  }
+  return "?";
+}
+
+DatasetFormat datasetFormatFromName(const std::string& name) {
+  for (DatasetFormat f : {DatasetFormat::kCornerLog, DatasetFormat::kVictoriaIsam,
+                          DatasetFormat::kVictoriaRaw, DatasetFormat::kMrclam})
+    if (name == datasetFormatName(f)) return f;
+  throw std::invalid_argument("unknown format '" + name +
+                              "' (expected corner-log, victoria-isam, victoria-raw or mrclam)");
+}
+
+DatasetFormat detectDatasetFormat(const std::string& path) {
+  namespace fs = std::filesystem;
+  if (fs::is_directory(path)) {
+    if (fs::exists(fs::path(path) / "Barcodes.dat")) return DatasetFormat::kMrclam;
+    if (fs::exists(fs::path(path) / "vp_laser_trees.txt")) return DatasetFormat::kVictoriaRaw;
+    throw InputError(path, 0,
+                     "cannot tell the format of this folder (expected Barcodes.dat for MRCLAM or "
+                     "vp_laser_trees.txt for Victoria Park raw); give --format");
+  }
+  LineReader reader(path);
+  if (!reader.next()) throw InputError(path, 0, "empty file (no records)");
+  const std::string first(reader.token(0));
+  if (first == "FORMAT") return DatasetFormat::kCornerLog;
+  if (first == "ODOMETRY" || first == "LANDMARK") return DatasetFormat::kVictoriaIsam;
+  reader.fail("cannot tell the format from the first record '" + first.substr(0, 40) +
+              "' (expected FORMAT corner-log 1, ODOMETRY or LANDMARK); give --format");
+}
+
+Dataset loadDataset(const std::string& path, DatasetFormat format, const DatasetOptions& options) {
+  Dataset d;
+  d.format = format;
+  switch (format) {
+    case DatasetFormat::kCornerLog:
+      d.recording = loadCornerLog(path);
+      break;
+    case DatasetFormat::kVictoriaIsam:
+      d.recording = loadVictoriaParkGraph(path, options.victoria_graph);
+      break;
+    case DatasetFormat::kMrclam:
+      d.recording = loadMrclam(path, options.mrclam);
+      break;
+    case DatasetFormat::kVictoriaRaw: {
+      const VictoriaRawData raw = loadVictoriaParkRaw(path, options.victoria_raw);
+      d.recording = toRecording(raw, options.victoria_raw);
+      for (const VictoriaGpsFix& g : raw.gps) d.gps.push_back({g.t, g.x, g.y});
+      break;
+    }
+  }
+  return d;
+}
+
+}  // namespace ocslam::io
