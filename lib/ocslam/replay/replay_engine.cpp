@@ -3,6 +3,23 @@
 #include <time.h>
 
 namespace ocslam::replay {
+namespace {
+
+/// The robot after one EKF propagation of the estimator's current robot block (Phi_R and G_R at
+/// the current estimate): what the next ids are guessed against.
+association::RobotPrediction predictRobot(const estimators::SlamState& s,
+                                          const models::MotionModel& motion, const core::Step& prev,
+                                          double dt) {
+  association::RobotPrediction robot;
+  const core::Pose2 x = s.robot();
+  robot.x = motion.propagate(x, prev.control, dt);
+  robot.Phi = models::MotionModel::robotJacobian(x.head<2>(), robot.x.head<2>());
+  const ControlJac G = motion.noiseJacobian(x(2), prev.control, dt);
+  robot.P_RR = robot.Phi * s.robotCov() * robot.Phi.transpose() + G * prev.Q * G.transpose();
+  return robot;
+}
+
+}  // namespace
 
 double threadCpuSeconds() {
   timespec ts{};
@@ -12,37 +29,84 @@ double threadCpuSeconds() {
 
 ReplayResult replay(const core::Recording& recording, estimators::Estimator& estimator,
                     const StepCallback& on_step) {
+  ReplayOptions options;
+  options.on_step = on_step;
+  return replay(recording, estimator, options);
+}
+
+ReplayResult replay(const core::Recording& recording, estimators::Estimator& estimator,
+                    const ReplayOptions& options) {
+  association::DataAssociator* associator = options.associator;
   ReplayResult result;
   result.estimator = estimator.name();
   result.trajectory.reserve(recording.steps.size());
   std::vector<int> next_ids;
-  double cpu = 0.0;
+  std::vector<core::Observation> frame;
+  double cpu = 0.0, association_cpu = 0.0;
 
   double t0 = threadCpuSeconds();
   estimator.reset(recording);
+  if (associator) associator->reset();
   cpu += threadCpuSeconds() - t0;
+  if (associator) {
+    result.associated = true;
+    result.associated_ids.reserve(recording.measurementCount());
+  }
 
   for (std::size_t k = 0; k < recording.steps.size(); ++k) {
     const core::Step& step = recording.steps[k];
-    next_ids.clear();
-    for (const core::Observation& obs : step.observations) next_ids.push_back(obs.landmark_id);
-    t0 = threadCpuSeconds();
-    if (k > 0) {
-      const core::Step& prev = recording.steps[k - 1];
-      estimator.propagate(prev.control, prev.Q, step.t - prev.t, next_ids);
+    if (!associator) {
+      next_ids.clear();
+      for (const core::Observation& obs : step.observations) next_ids.push_back(obs.landmark_id);
+      t0 = threadCpuSeconds();
+      if (k > 0) {
+        const core::Step& prev = recording.steps[k - 1];
+        estimator.propagate(prev.control, prev.Q, step.t - prev.t, next_ids);
+      }
+      for (const core::Observation& obs : step.observations) estimator.observe(obs);
+      cpu += threadCpuSeconds() - t0;
+    } else {
+      frame = step.observations;  // reuses the buffer's capacity
+      t0 = threadCpuSeconds();
+      if (k > 0) {
+        const core::Step& prev = recording.steps[k - 1];
+        const double dt = step.t - prev.t;
+        next_ids.clear();
+        if (options.predict_next_ids && !frame.empty()) {
+          const double ta = threadCpuSeconds();
+          associator->predictIds(estimator.state(), *recording.measurement,
+                                 predictRobot(estimator.state(), *recording.motion, prev, dt),
+                                 frame, &next_ids);
+          association_cpu += threadCpuSeconds() - ta;
+        }
+        estimator.propagate(prev.control, prev.Q, dt, next_ids);
+      }
+      const double ta = threadCpuSeconds();
+      associator->associate(estimator.state(), *recording.measurement, frame);
+      association_cpu += threadCpuSeconds() - ta;
+      // Updates of mapped landmarks first, then the initialisations (at the updated pose).
+      const estimators::SlamState& s = estimator.state();
+      for (const core::Observation& obs : frame)
+        if (obs.landmark_id >= 0 && s.slotOf(obs.landmark_id) >= 0) estimator.observe(obs);
+      for (const core::Observation& obs : frame)
+        if (obs.landmark_id >= 0 && s.slotOf(obs.landmark_id) < 0) estimator.observe(obs);
+      cpu += threadCpuSeconds() - t0;
+      for (const core::Observation& obs : frame) result.associated_ids.push_back(obs.landmark_id);
     }
-    for (const core::Observation& obs : step.observations) estimator.observe(obs);
-    cpu += threadCpuSeconds() - t0;
 
     const estimators::SlamState& s = estimator.state();
     result.trajectory.push_back({step.t, s.robot(), s.robotCov()});
-    if (on_step) on_step(static_cast<int>(k), s);
+    if (options.on_step) options.on_step(static_cast<int>(k), s);
   }
   const estimators::SlamState& s = estimator.state();
   for (int slot = 0; slot < s.landmarkCount(); ++slot)
     result.final_map[s.idAt(slot)] = {s.landmark(slot), s.landmarkCov(slot)};
   result.counters = estimator.counters();
   result.cpu_time_s = cpu;
+  if (associator) {
+    result.association = associator->counters();
+    result.association_cpu_time_s = association_cpu;
+  }
   return result;
 }
 

@@ -2,6 +2,15 @@
 // The replay engine: drives one estimator through a Recording in the order of
 // docs/conventions.md and keeps what the reports need: the per-step robot estimate and
 // covariance, the final map, the counters and the CPU time of the estimator calls only.
+//
+// With a DataAssociator (ReplayOptions::associator) each step's observations are copied,
+// associated against the estimator's state after the propagation to that step, and the
+// accepted ones observed: first those of landmarks already in the state, then the new ones.
+// The association is part of the estimator's work, so its CPU time counts in cpu_time_s (and is
+// also reported alone). The OC-EKF's propagation needs the ids of the next pose's landmarks
+// before the association runs; they are guessed by DataAssociator::predictIds against an
+// EKF-style prediction of the robot (ReplayOptions::predict_next_ids), for every estimator.
+// Without an associator, observations with landmark_id < 0 are skipped by the estimators.
 
 #include <Eigen/Core>
 #include <functional>
@@ -9,6 +18,7 @@
 #include <string>
 #include <vector>
 
+#include "ocslam/association/data_associator.h"
 #include "ocslam/core/recording.h"
 #include "ocslam/estimators/estimator.h"
 
@@ -32,14 +42,35 @@ struct ReplayResult {
   std::map<int, MapEstimate> final_map;
   estimators::EstimatorCounters counters;
   double cpu_time_s = 0.0;  ///< thread CPU time spent inside the estimator's calls
+                            ///< (and the associator's, when there is one)
+
+  // With an associator only:
+  bool associated = false;
+  association::AssociatorCounters association;  ///< the associator's counters at the end
+  double association_cpu_time_s = 0.0;          ///< the part of cpu_time_s spent associating
+  /// The id each observation was given, in recording order (step by step, observation by
+  /// observation); -1 for the ones dropped (ambiguous, provisional).
+  std::vector<int> associated_ids;
 };
 
 /// Called after every step with the step index and the estimator's state (not timed).
 using StepCallback = std::function<void(int step, const estimators::SlamState& state)>;
 
+struct ReplayOptions {
+  StepCallback on_step;  ///< may be empty
+  /// Associates every step's observations (not owned; reset at the start). nullptr: the
+  /// recording's ids are used as they are.
+  association::DataAssociator* associator = nullptr;
+  /// With an associator: guess the next pose's landmark ids before each propagation (see above);
+  /// false passes the estimator no ids.
+  bool predict_next_ids = true;
+};
+
 /// Replays `recording` through `estimator` (which is reset first).
 ReplayResult replay(const core::Recording& recording, estimators::Estimator& estimator,
                     const StepCallback& on_step = nullptr);
+ReplayResult replay(const core::Recording& recording, estimators::Estimator& estimator,
+                    const ReplayOptions& options);
 
 /// Thread CPU time in seconds (CLOCK_THREAD_CPUTIME_ID).
 double threadCpuSeconds();
