@@ -62,6 +62,19 @@ std::string formatTable(const std::string& title, const std::vector<EstimatorRep
   });
   line("Outliers rejected",
        [](const EstimatorReport& r) { return std::to_string(r.outliers_rejected); });
+  bool any_association = false;
+  for (const EstimatorReport& r : rows) any_association |= r.associated;
+  if (any_association) {
+    line("Sightings matched", [](const EstimatorReport& r) {
+      return r.associated ? std::to_string(r.associated_matched) : std::string("-");
+    });
+    line("Sightings ambiguous", [](const EstimatorReport& r) {
+      return r.associated ? std::to_string(r.associated_ambiguous) : std::string("-");
+    });
+    line("Candidates dropped (clutter)", [](const EstimatorReport& r) {
+      return r.associated ? std::to_string(r.associated_clutter) : std::string("-");
+    });
+  }
   bool any_failure = false;
   for (const EstimatorReport& r : rows) any_failure |= r.failure_step >= 0 || r.failed_runs > 0;
   if (any_failure)
@@ -90,6 +103,10 @@ nlohmann::json toJson(const EstimatorReport& r) {
   j["final_pose"] = {r.final_pose(0), r.final_pose(1), r.final_pose(2)};
   j["outliers_rejected"] = r.outliers_rejected;
   j["cholesky_jitters"] = r.cholesky_jitters;
+  if (r.associated)
+    j["association"] = {{"matched", r.associated_matched},
+                        {"ambiguous_dropped", r.associated_ambiguous},
+                        {"clutter_dropped", r.associated_clutter}};
   j["failure"] = r.failure_step >= 0
                      ? nlohmann::json{{"step", r.failure_step}, {"reason", r.failure_reason}}
                      : nlohmann::json(nullptr);

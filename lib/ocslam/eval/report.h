@@ -24,6 +24,10 @@ struct EstimatorReport {
   int failure_step = -1;      ///< first step that failed the numerical health checks
   std::string failure_reason;
   int failed_runs = 0;        ///< Monte-Carlo: runs with a numerical failure (left out)
+  /// Data association (recordings without landmark ids): sightings matched to mapped
+  /// landmarks, dropped as ambiguous, and provisional candidates dropped as clutter.
+  bool associated = false;
+  long long associated_matched = 0, associated_ambiguous = 0, associated_clutter = 0;
 };
 
 /// The human table. `title` is printed above it.

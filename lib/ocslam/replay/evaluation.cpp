@@ -11,7 +11,8 @@ namespace ocslam::replay {
 
 EstimatorRun runAndScore(const core::Recording& recording, const std::string& name,
                          const estimators::EstimatorOptions& options,
-                         const eval::Reference* reference, int health_interval) {
+                         const eval::Reference* reference, int health_interval,
+                         const association::AssociatorOptions* association) {
   EstimatorRun run;
   auto est = estimators::makeEstimator(name, options);
   eval::Reference truth;
@@ -23,7 +24,13 @@ EstimatorRun runAndScore(const core::Recording& recording, const std::string& na
   std::optional<eval::ReferenceScorer> scorer;
   if (scored) scorer.emplace(*reference);
   const int last = static_cast<int>(recording.steps.size()) - 1;
-  run.result = replay(recording, *est, [&](int k, const estimators::SlamState& s) {
+  ReplayOptions replay_options;
+  std::optional<association::DataAssociator> associator;
+  if (needsAssociation(recording)) {
+    associator.emplace(association ? *association : association::AssociatorOptions{});
+    replay_options.associator = &*associator;
+  }
+  replay_options.on_step = [&](int k, const estimators::SlamState& s) {
     if (run.failure_step >= 0) return;  // failed earlier: nothing more is scored
     const bool full = health_interval > 0 && (k % health_interval == 0 || k == last);
     if (auto problem = estimators::checkStateHealth(s, full)) {
@@ -32,7 +39,8 @@ EstimatorRun runAndScore(const core::Recording& recording, const std::string& na
       return;
     }
     if (scorer) scorer->score(k, s);
-  });
+  };
+  run.result = replay(recording, *est, replay_options);
   if (scorer) run.errors = scorer->errors();
   eval::EstimatorReport& r = run.report;
   r.name = name;
@@ -48,7 +56,18 @@ EstimatorRun runAndScore(const core::Recording& recording, const std::string& na
   r.outliers_rejected = run.result.counters.outliers_rejected;
   r.cholesky_jitters = run.result.counters.cholesky_jitters;
   r.landmarks_mapped = static_cast<int>(run.result.final_map.size());
+  r.associated = run.result.associated;
+  r.associated_matched = run.result.association.matched;
+  r.associated_ambiguous = run.result.association.ambiguous_dropped;
+  r.associated_clutter = run.result.association.clutter_dropped;
   return run;
+}
+
+bool needsAssociation(const core::Recording& recording) {
+  for (const core::Step& s : recording.steps)
+    for (const core::Observation& o : s.observations)
+      if (o.landmark_id < 0) return true;
+  return false;
 }
 
 void writeTrajectoryCsv(const std::string& path, const EstimatorRun& run,

@@ -26,9 +26,16 @@ struct EstimatorRun {
 /// checked after every step (cheap checks) and fully every `health_interval` steps and at the
 /// last step (estimators::checkStateHealth); at the first failure scoring stops, the failure
 /// is reported and the run counts as unscored.
+///
+/// A recording whose observations carry no landmark ids (Victoria Park raw) is associated by
+/// an association::DataAssociator with `association` options (defaults when nullptr).
 EstimatorRun runAndScore(const core::Recording& recording, const std::string& name,
                          const estimators::EstimatorOptions& options,
-                         const eval::Reference* reference = nullptr, int health_interval = 100);
+                         const eval::Reference* reference = nullptr, int health_interval = 100,
+                         const association::AssociatorOptions* association = nullptr);
+
+/// True if any observation of the recording has no landmark id.
+bool needsAssociation(const core::Recording& recording);
 
 /// Writes the per-step robot estimates (t, x, y, phi, the 6 entries of the upper triangle of
 /// the 3x3 covariance, and the reference pose, errors and NEES when scored; empty fields at
