@@ -1,0 +1,128 @@
+// References the estimators are scored against: GPS interpolation and gaps, MAP trajectories,
+// and the Table III / IV style replays of the real datasets on excerpts cut at run time.
+
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+
+#include "ocslam/eval/reference.h"
+#include "ocslam/eval/truth_metrics.h"
+#include "ocslam/models/range_bearing_model.h"
+#include "ocslam/models/unicycle_model.h"
+#include "test_support.h"
+
+namespace ocslam {
+namespace {
+
+core::Recording stepsAt(const std::vector<double>& times) {
+  core::Recording rec;
+  rec.motion = std::make_shared<models::UnicycleModel>();
+  rec.measurement = std::make_shared<models::RangeBearingModel>();
+  for (double t : times) {
+    core::Step s;
+    s.t = t;
+    rec.steps.push_back(s);
+  }
+  return rec;
+}
+
+TEST(GpsReference, InterpolatesBetweenCloseFixesAndSkipsGaps) {
+  const core::Recording rec = stepsAt({0.0, 0.05, 0.15, 1.0, 3.02, 5.0});
+  const std::vector<eval::PositionFix> fixes = {
+      {0.0, 0, 0}, {0.2, 2, 4}, {2.9, 10, 10}, {3.1, 12, 10}, {4.0, 20, 20}};
+  const eval::Reference r = eval::gpsReference(rec, fixes, 0.1, 0.5);
+  EXPECT_FALSE(r.has_heading);
+  ASSERT_EQ(r.valid.size(), 6u);
+  EXPECT_TRUE(r.validAt(0));  // exact fix
+  EXPECT_TRUE(r.validAt(1));  // 0.05 s after a fix, fixes 0.2 s apart
+  EXPECT_NEAR(r.poses[1](0), 0.5, 1e-12);
+  EXPECT_NEAR(r.poses[1](1), 1.0, 1e-12);
+  EXPECT_TRUE(r.validAt(2));  // 0.05 s before the fix at 0.2
+  EXPECT_NEAR(r.poses[2](0), 1.5, 1e-12);
+  EXPECT_FALSE(r.validAt(3));  // inside a 2.7 s gap
+  EXPECT_TRUE(r.validAt(4));   // 0.08 s before a fix, fixes 0.2 s apart
+  EXPECT_NEAR(r.poses[4](0), 11.2, 1e-12);
+  EXPECT_FALSE(r.validAt(5));  // after the last fix
+  EXPECT_EQ(r.validCount(), 4u);
+}
+
+TEST(ReferenceScorer, ScoresOnlyStepsWithAReferenceAndOnlyTheChosenLandmarks) {
+  const core::Recording rec = stepsAt({0, 1, 2});
+  eval::Reference ref;
+  ref.kind = "map";
+  ref.poses = {core::Pose2(0, 0, 0), core::Pose2(1, 0, 0), core::Pose2(2, 0, 0)};
+  ref.valid = {1, 0, 1};
+  ref.landmarks = {{7, Eigen::Vector2d(1, 1)}, {8, Eigen::Vector2d(5, 5)}};
+  ref.scored_landmarks = {7};
+  eval::ReferenceScorer scorer(ref);
+  estimators::SlamState s(core::Pose2(0.3, 0.4, 0.0), Eigen::Matrix3d::Identity());
+  s.addLandmark(7, Eigen::Vector2d(1, 2), Eigen::MatrixXd::Zero(2, 3), Eigen::Matrix2d::Identity());
+  s.addLandmark(8, Eigen::Vector2d(0, 0), Eigen::MatrixXd::Zero(2, 5), Eigen::Matrix2d::Identity());
+  for (int k = 0; k < 3; ++k) scorer.score(k, s);
+  const eval::ErrorSummary e = eval::summarizeRun(scorer.errors());
+  EXPECT_EQ(e.scored_steps, 2u);
+  // Steps 0 and 2: squared position errors 0.25 and (1.7^2 + 0.4^2) = 3.05.
+  EXPECT_NEAR(e.robot_position_rmse_m, std::sqrt((0.25 + 3.05) / 2), 1e-12);
+  // Landmark 7 only (error 1 m), not landmark 8 (error 7 m).
+  EXPECT_NEAR(e.landmark_position_rmse_m, 1.0, 1e-12);
+}
+
+TEST(RealDatasetReplay, VictoriaParkRawExcerptAgainstGps) {
+  if (!testing::datasetAvailable("victoria_park_raw/vp_laser_trees.txt")) GTEST_SKIP();
+  testing::TempDir dir;
+  const auto r = testing::run(testing::appPath("ocslam-replay") + " -q --input " +
+                              testing::datasetsDir() + "/victoria_park_raw --max-poses 400 " +
+                              "--filters oc-ekf,oc-ukf --json " + (dir / "vp.json"));
+  ASSERT_EQ(r.status, 0) << r.output;
+  const auto j = nlohmann::json::parse(testing::readFile(dir / "vp.json"));
+  EXPECT_EQ(j["reference"], "gps");
+  EXPECT_EQ(j["format"], "victoria-raw");
+  for (const auto& f : j["filters"]) {
+    EXPECT_TRUE(f["robot_heading_rmse_rad"].is_null());  // GPS gives positions only
+    const double rmse = f["robot_position_rmse_m"];
+    EXPECT_GT(rmse, 0.0);
+    EXPECT_LT(rmse, 10.0) << f["name"];  // the first 400 frames (~90 s) stay close to GPS
+    EXPECT_GT(f["landmarks_mapped"].get<int>(), 10);
+    EXPECT_LT(f["landmarks_mapped"].get<int>(), 200);  // clutter does not flood the map
+    EXPECT_GT(f["association"]["matched"].get<int>(), 1000);
+  }
+}
+
+TEST(RealDatasetReplay, VictoriaParkGraphExcerptAgainstItsMapReference) {
+  if (!testing::datasetAvailable("victoria_park_isam/victoria_park.txt")) GTEST_SKIP();
+  testing::TempDir dir;
+  const std::string in = testing::datasetsDir() + "/victoria_park_isam/victoria_park.txt";
+  auto r = testing::run(testing::appPath("ocslam-map") + " --input " + in +
+                        " --max-poses 500 --out " + (dir / "ref.txt"));
+  ASSERT_EQ(r.status, 0) << r.output;
+  r = testing::run(testing::appPath("ocslam-replay") + " -q --input " + in +
+                   " --max-poses 500 --reference " + (dir / "ref.txt") +
+                   " --filters std-ekf,oc-ekf,oc-ukf --json " + (dir / "out.json"));
+  ASSERT_EQ(r.status, 0) << r.output;
+  const auto j = nlohmann::json::parse(testing::readFile(dir / "out.json"));
+  EXPECT_EQ(j["reference"], "map");
+  EXPECT_EQ(j["poses"], 500);
+  for (const auto& f : j["filters"]) {
+    EXPECT_TRUE(f["robot_pose_nees"].is_number());
+    EXPECT_TRUE(f["landmark_position_rmse_m"].is_number());
+    EXPECT_LT(f["robot_position_rmse_m"].get<double>(), 5.0) << f["name"];
+  }
+}
+
+TEST(RealDatasetReplay, MrclamExcerptAgainstVicon) {
+  if (!testing::datasetAvailable("mrclam7/Barcodes.dat")) GTEST_SKIP();
+  testing::TempDir dir;
+  const auto r = testing::run(testing::appPath("ocslam-replay") + " -q --input " +
+                              testing::datasetsDir() + "/mrclam7 --max-poses 3000 " +
+                              "--filters ideal-ekf,oc-ukf --json " + (dir / "m.json"));
+  ASSERT_EQ(r.status, 0) << r.output;
+  const auto j = nlohmann::json::parse(testing::readFile(dir / "m.json"));
+  EXPECT_EQ(j["reference"], "truth");
+  for (const auto& f : j["filters"]) {
+    EXPECT_TRUE(f["robot_pose_nees"].is_number());
+    EXPECT_LT(f["robot_position_rmse_m"].get<double>(), 2.0) << f["name"];
+  }
+}
+
+}  // namespace
+}  // namespace ocslam
