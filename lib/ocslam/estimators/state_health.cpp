@@ -1,6 +1,7 @@
 #include "ocslam/estimators/state_health.h"
 
 #include <Eigen/Cholesky>
+#include <Eigen/Eigenvalues>
 #include <cmath>
 #include <sstream>
 
@@ -12,6 +13,12 @@ std::optional<std::string> checkStateHealth(const SlamState& state, bool full) {
   if (!Prr.allFinite()) return std::string("robot covariance is not finite");
   for (int i = 0; i < 3; ++i)
     if (Prr(i, i) < 0) return std::string("negative robot variance");
+  // The robot block must itself be positive semi-definite (a closed-form 3x3 eigen solve).
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig;
+  eig.computeDirect(Eigen::Matrix3d(Prr), Eigen::EigenvaluesOnly);
+  const Eigen::Vector3d lambda = eig.eigenvalues();
+  if (!(lambda(0) >= -1e-9 * std::max(lambda(2), 0.0)))
+    return std::string("robot covariance is not positive semi-definite");
   if (!full) return std::nullopt;
   const auto P = state.cov();
   if (!state.mean().allFinite()) return std::string("state estimate is not finite");
