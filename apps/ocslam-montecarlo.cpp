@@ -56,17 +56,19 @@ int main(int argc, char** argv) {
         "scenario", po::value(&scenario)->default_value("table1"),
         "table1 (Section VII-A: circle, 20 landmarks, range-bearing) or indoor (Section VIII-A "
         "shape)")("runs,m", po::value(&mc.runs)->default_value(50), "number of runs")(
-        "seed,s", po::value(&mc.seed)->default_value(1), "study seed (run i uses a seed derived "
-                                                          "from it and i)")(
-        "map-seed", po::value(&map_seed)->default_value(1), "seed of the fixed landmark map")(
+        "seed,s", po::value(&mc.seed)->default_value(1),
+        "study seed (run i uses a seed derived "
+        "from it and i)")("map-seed", po::value(&map_seed)->default_value(1),
+                          "seed of the fixed landmark map")(
         "loops", po::value(&loops), "loops of the trajectory (default: the scenario's)")(
         "filters,f", po::value(&filters)->default_value("all"),
         "estimators, comma separated (ideal-ekf std-ekf fej-ekf oc-ekf std-ukf oc-ukf full-ukf) "
-        "or 'all'")("threads,t",
-                    po::value(&mc.threads)->default_value(
-                        static_cast<int>(std::max(1u, std::thread::hardware_concurrency()))),
-                    "worker threads (results do not depend on it)")(
-        "json,j", po::value(&json_path), "write the results as JSON")(
+        "or 'all'")(
+        "threads,t",
+        po::value(&mc.threads)
+            ->default_value(static_cast<int>(std::max(1u, std::thread::hardware_concurrency()))),
+        "worker threads (results do not depend on it)")("json,j", po::value(&json_path),
+                                                        "write the results as JSON")(
         "csv-dir", po::value(&csv_dir),
         "write per-step curves (RMSE over runs, mean NEES), one CSV per estimator")(
         "gate", po::bool_switch(&mc.estimator.gate), "chi-square gate on innovations")(

@@ -30,10 +30,11 @@ int main(int argc, char** argv) {
         "Usage: ocslam-observability --input FILE [--filters LIST] [--every K] [--csv OUT]\n\n"
         "Options");
     desc.add_options()("help,h", "print this help")("input,i", po::value(&input),
-                                                     "recording (file or dataset folder)")(
+                                                    "recording (file or dataset folder)")(
         "format", po::value(&format)->default_value("auto"),
         "corner-log | victoria-isam | mrclam | auto")(
-        "filters,f", po::value(&filters)->default_value("ideal-ekf,std-ekf,fej-ekf,oc-ekf,std-ukf,oc-ukf"),
+        "filters,f",
+        po::value(&filters)->default_value("ideal-ekf,std-ekf,fej-ekf,oc-ekf,std-ukf,oc-ukf"),
         "estimators (full-ukf logs no Jacobians)")(
         "every", po::value(&every)->default_value(0),
         "also report at every K-th step (0: only the last step)")(
@@ -70,10 +71,11 @@ int main(int argc, char** argv) {
       for (int k = every; k < last; k += every) steps.push_back(k);
     steps.push_back(last);
 
-    std::string csv = "step,estimator,nullspace_dim,sigma_4th_smallest,sigma_3rd_smallest,"
-                      "sigma_2nd_smallest,sigma_smallest,angle_to_true_rad\n";
-    std::printf("%-10s %8s %6s  %-44s %s\n", "estimator", "step", "null", "smallest relative singular values",
-                "angle to true (rad)");
+    std::string csv =
+        "step,estimator,nullspace_dim,sigma_4th_smallest,sigma_3rd_smallest,"
+        "sigma_2nd_smallest,sigma_smallest,angle_to_true_rad\n";
+    std::printf("%-10s %8s %6s  %-44s %s\n", "estimator", "step", "null",
+                "smallest relative singular values", "angle to true (rad)");
     for (const std::string& name : names) {
       if (name == "full-ukf") continue;
       estimators::EstimatorOptions eo;

@@ -24,7 +24,7 @@ using namespace ocslam;
 int main(int argc, char** argv) {
   return app::runMain("ocslam-replay", [&]() -> int {
     std::string input, format = "auto", filters, json_path, out_dir, reference_path, gps_path,
-                noise = "covariance", landmarks = "auto";
+                       noise = "covariance", landmarks = "auto";
     double gps_max_dt = 0.1, gps_max_gap = 0.5;
     int max_poses = -1;
     io::DatasetOptions data_opt;
@@ -34,8 +34,8 @@ int main(int argc, char** argv) {
         "Usage: ocslam-replay --input FILE|DIR [--format F] [--filters LIST] [--reference REF]\n"
         "                     [--gps FILE] [--json OUT] [--out-dir DIR]\n\n"
         "Options");
-    desc.add_options()("help,h", "print this help")(
-        "input,i", po::value(&input), "recording to replay (file or dataset folder)")(
+    desc.add_options()("help,h", "print this help")("input,i", po::value(&input),
+                                                    "recording to replay (file or dataset folder)")(
         "format", po::value(&format)->default_value("auto"),
         "corner-log | victoria-isam | victoria-raw | mrclam | auto (detected)")(
         "filters,f", po::value(&filters)->default_value("all"),
@@ -56,8 +56,8 @@ int main(int argc, char** argv) {
         "noise", po::value(&noise)->default_value("covariance"),
         "Victoria Park graph noise numbers: covariance (victoria_park.txt) or sqrt-information "
         "(iSAM's copy)")("robot", po::value(&data_opt.mrclam.robot)->default_value(1),
-                         "MRCLAM robot (1-5)")(
-        "max-poses", po::value(&max_poses), "keep only the first N poses / scans")(
+                         "MRCLAM robot (1-5)")("max-poses", po::value(&max_poses),
+                                               "keep only the first N poses / scans")(
         "json,j", po::value(&json_path), "write the results as JSON to this file")(
         "out-dir,o", po::value(&out_dir),
         "write per-step robot estimates and covariances, one CSV per estimator, to this folder")(
@@ -101,8 +101,7 @@ int main(int argc, char** argv) {
     if (!reference_path.empty()) {
       const batch::MapReference ref = batch::loadMapReference(reference_path);
       std::vector<int> ids;
-      const bool known_only =
-          landmarks == "known" || (landmarks == "auto" && !rec.known.empty());
+      const bool known_only = landmarks == "known" || (landmarks == "auto" && !rec.known.empty());
       if (landmarks != "known" && landmarks != "all" && landmarks != "auto")
         throw app::UsageError("--landmarks must be known, all or auto");
       if (known_only)
@@ -115,11 +114,9 @@ int main(int argc, char** argv) {
       for (const auto& [id, l] : ref.landmarks) lms[id] = l.p;
       reference = eval::trajectoryReference(rec, poses, lms, ids);
       scored = true;
-    } else if (!gps_path.empty() ||
-               (fmt == io::DatasetFormat::kVictoriaRaw && !data.gps.empty())) {
-      const auto fixes = gps_path.empty() || gps_path == "dataset"
-                             ? data.gps
-                             : io::loadPositionFixes(gps_path);
+    } else if (!gps_path.empty() || (fmt == io::DatasetFormat::kVictoriaRaw && !data.gps.empty())) {
+      const auto fixes =
+          gps_path.empty() || gps_path == "dataset" ? data.gps : io::loadPositionFixes(gps_path);
       if (fixes.empty()) throw app::UsageError("--gps dataset: this dataset has no GPS");
       reference = eval::gpsReference(rec, fixes, gps_max_dt, gps_max_gap);
       scored = true;

@@ -42,7 +42,8 @@ TEST(ReplayApp, WritesTheDocumentedJsonAndCsv) {
       EXPECT_TRUE(f[key].is_number()) << f["name"] << " " << key;
     EXPECT_EQ(f["final_pose"].size(), 3u);
     EXPECT_GT(f["robot_position_rmse_m"].get<double>(), 0.0);
-    const std::string csv = testing::readFile(dir / ("csv/" + f["name"].get<std::string>() + ".csv"));
+    const std::string csv =
+        testing::readFile(dir / ("csv/" + f["name"].get<std::string>() + ".csv"));
     EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 253) << f["name"];  // header + poses
   }
 }

@@ -19,8 +19,7 @@ namespace {
 class EveryEstimator : public ::testing::TestWithParam<std::string> {};
 
 INSTANTIATE_TEST_SUITE_P(Invariants, EveryEstimator,
-                         ::testing::ValuesIn(estimators::estimatorNames()),
-                         [](const auto& info) {
+                         ::testing::ValuesIn(estimators::estimatorNames()), [](const auto& info) {
                            std::string n = info.param;
                            for (char& c : n)
                              if (c == '-') c = '_';
@@ -42,8 +41,7 @@ TEST_P(EveryEstimator, CovarianceStaysFiniteSymmetricPositiveSemidefinite) {
     if (!finite || asym > 1e-12 * scale || min_eig < -1e-9 * scale) {
       if (bad_steps++ < 3)
         ADD_FAILURE() << GetParam() << " step " << k << ": finite " << finite << ", asymmetry "
-                      << asym << ", smallest eigenvalue " << min_eig << " (scale " << scale
-                      << ")";
+                      << asym << ", smallest eigenvalue " << min_eig << " (scale " << scale << ")";
     }
   });
   EXPECT_EQ(bad_steps, 0);

@@ -118,7 +118,8 @@ TEST(OcUkf, ConstrainedRegressionAnnihilatesU) {
   for (int trial = 0; trial < 50; ++trial) {
     Eigen::Matrix<double, 5, 5> B;
     for (int i = 0; i < 25; ++i) B(i) = g(rng);
-    const Eigen::Matrix<double, 5, 5> Pxx = B * B.transpose() + 0.1 * Eigen::Matrix<double, 5, 5>::Identity();
+    const Eigen::Matrix<double, 5, 5> Pxx =
+        B * B.transpose() + 0.1 * Eigen::Matrix<double, 5, 5>::Identity();
     Eigen::Matrix<double, Eigen::Dynamic, 5, 0, 2, 5> Pzx(2, 5);
     for (int i = 0; i < 10; ++i) Pzx(i) = g(rng);
     Eigen::Matrix<double, 5, 3> U;

@@ -89,8 +89,7 @@ TEST(MeasurementModels, JacobiansMatchNumericalDifferentiation) {
 TEST(MeasurementModels, InverseRecoversTheLandmark) {
   const Pose2 x(-3.0, 2.0, 1.9);
   const Eigen::Vector2d pL(-1.0, 5.5);
-  for (const models::MeasurementModel* m :
-       std::initializer_list<const models::MeasurementModel*>{
+  for (const models::MeasurementModel* m : std::initializer_list<const models::MeasurementModel*>{
            new models::RangeBearingModel(), new models::CartesianModel()}) {
     EXPECT_LT((m->inverse(x, m->predict(x, pL)) - pL).norm(), 1e-12) << m->name();
     delete m;

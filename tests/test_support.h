@@ -14,7 +14,9 @@
 namespace ocslam::testing {
 
 inline std::string sourceDir() { return OCSLAM_SOURCE_DIR; }
-inline std::string appPath(const std::string& app) { return std::string(OCSLAM_BIN_DIR) + "/" + app; }
+inline std::string appPath(const std::string& app) {
+  return std::string(OCSLAM_BIN_DIR) + "/" + app;
+}
 
 /// The datasets folder: $OCSLAM_DATASETS if set, else the CMake cache value.
 inline std::string datasetsDir() {

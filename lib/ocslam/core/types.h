@@ -7,8 +7,8 @@
 
 namespace ocslam {
 
-constexpr int kMaxControlDim = 3;      // (v, w), (speed, steering) or (dx, dy, dphi)
-constexpr int kMaxMeasurementDim = 2;  // range-bearing / Cartesian; bearing-only uses 1
+constexpr int kMaxControlDim = 3;                 // (v, w), (speed, steering) or (dx, dy, dphi)
+constexpr int kMaxMeasurementDim = 2;             // range-bearing / Cartesian; bearing-only uses 1
 constexpr int kMaxSigmaDim = 3 + kMaxControlDim;  // robot pose plus control, or pose + landmark
 
 using ControlVec = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxControlDim, 1>;

@@ -29,6 +29,10 @@ void Ekf::reset(const core::Recording& recording) {
   n_R_ = prior_.head<2>();  // D_{-1} = 0
   n_L_.clear();
   n_L_.reserve(state_.ids().capacity());
+  seen_slots_.clear();
+  seen_slots_.reserve(state_.ids().capacity());
+  seen_stamp_.assign(state_.ids().capacity(), 0);
+  stamp_ = 0;
 }
 
 const core::Pose2& Ekf::truePose(int k) const {
@@ -49,11 +53,18 @@ Eigen::Vector2d Ekf::constrainedRobotPoint(const std::vector<int>& next_ids) {
   // closed form: e_i = (p_Li - p_R) - c_i, p*_R = p_R + sum e_i / (|O| + 1).
   const Eigen::Vector2d p_R = state_.robot().head<2>();
   Eigen::Vector2d sum = Eigen::Vector2d::Zero();
+  // Each landmark counts once: a per-slot stamp marks the ones already summed (O(|O|), where a
+  // search of the list would be O(|O|^2)).
+  if (seen_stamp_.size() < n_L_.size()) seen_stamp_.resize(n_L_.capacity(), 0);
+  if (++stamp_ == 0) {  // wrapped: clear the stamps
+    std::fill(seen_stamp_.begin(), seen_stamp_.end(), 0);
+    stamp_ = 1;
+  }
   seen_slots_.clear();
   for (int id : next_ids) {
     const int slot = state_.slotOf(id);
-    if (slot < 0 || std::find(seen_slots_.begin(), seen_slots_.end(), slot) != seen_slots_.end())
-      continue;
+    if (slot < 0 || seen_stamp_[slot] == stamp_) continue;
+    seen_stamp_[slot] = stamp_;
     seen_slots_.push_back(slot);
     sum += (state_.landmark(slot) - p_R) - (n_L_[slot] - n_R_);
   }
@@ -117,7 +128,8 @@ void Ekf::measurementPoint(int slot, int id, const Eigen::Vector2d& p_L, double*
     case LinearizationPoint::kObservabilityConstrained:
       *phi = prior_(2);  // phi_{k+1|k}
       // C2: p_L^H - p_R^H = n_L - n_R (FEJ: first estimate minus the step's prior position).
-      *dp = slot >= 0 ? Eigen::Vector2d(n_L_[slot] - n_R_) : Eigen::Vector2d(p_L - prior_.head<2>());
+      *dp =
+          slot >= 0 ? Eigen::Vector2d(n_L_[slot] - n_R_) : Eigen::Vector2d(p_L - prior_.head<2>());
       return;
   }
 }

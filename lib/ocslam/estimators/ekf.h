@@ -36,8 +36,7 @@ class Ekf final : public LandmarkFilter {
   const Eigen::Vector2d& landmarkNullspacePoint(int slot) const { return n_L_[slot]; }
 
  protected:
-  PropagationLinearization linearizePropagation(const ControlVec& o, const ControlCov& Q,
-                                                double dt,
+  PropagationLinearization linearizePropagation(const ControlVec& o, const ControlCov& Q, double dt,
                                                 const std::vector<int>& next_ids) override;
   UpdateLinearization linearizeUpdate(int slot, const core::Observation& obs) override;
   InitializationLinearization linearizeInitialization(const core::Observation& obs) override;
@@ -63,6 +62,8 @@ class Ekf final : public LandmarkFilter {
   std::vector<Eigen::Vector2d> n_L_;
   Eigen::Vector2d p_start_ = Eigen::Vector2d::Zero(), p_end_ = Eigen::Vector2d::Zero();
   std::vector<int> seen_slots_;
+  std::vector<unsigned> seen_stamp_;  ///< per slot: stamp_ if already in this step's O
+  unsigned stamp_ = 0;
 };
 
 }  // namespace ocslam::estimators

@@ -23,8 +23,8 @@ void FullStateUkf::propagate(const ControlVec& o, const ControlCov& Q, double dt
   }
   unwrapAngleRows(1u << 2, &Y_);
   Eigen::VectorXd y_bar;
-  Eigen::MatrixXd Pyy, Pyx;
-  regressionMoments(X_, Y_, w, &y_bar, &Pyy, &Pyx);
+  Eigen::MatrixXd Pyy;
+  regressionMoments(X_, Y_, w, &y_bar, &Pyy);  // P_yx is not needed: the new state is y itself
   state_.mean() = y_bar;
   state_.setRobot(state_.robot());
   state_.cov() = Pyy;
@@ -60,10 +60,11 @@ ObservationOutcome FullStateUkf::observe(const core::Observation& obs) {
     }
     unwrapAngleRows(1u << 2, &Y_);
     Eigen::VectorXd y_bar;
-    Eigen::MatrixXd Pyy, Pyx;
-    regressionMoments(X_, Y_, w, &y_bar, &Pyy, &Pyx);
-    const int new_slot = state_.addLandmark(obs.landmark_id, y_bar.tail<2>(),
-                                            Pyy.bottomLeftCorner(2, n), Pyy.bottomRightCorner<2, 2>());
+    Eigen::MatrixXd Pyy;
+    regressionMoments(X_, Y_, w, &y_bar, &Pyy);
+    const int new_slot =
+        state_.addLandmark(obs.landmark_id, y_bar.tail<2>(), Pyy.bottomLeftCorner(2, n),
+                           Pyy.bottomRightCorner<2, 2>());
     (void)new_slot;
     state_.mean() = y_bar;
     state_.setRobot(state_.robot());

@@ -14,9 +14,9 @@
 namespace ocslam::eval {
 
 struct NullspaceAnalysis {
-  int dimension = 0;                   ///< singular values below tolerance * sigma_max
-  Eigen::VectorXd singular_values;     ///< descending
-  Eigen::MatrixXd nullspace;           ///< orthonormal basis (columns)
+  int dimension = 0;                ///< singular values below tolerance * sigma_max
+  Eigen::VectorXd singular_values;  ///< descending
+  Eigen::MatrixXd nullspace;        ///< orthonormal basis (columns)
   double tolerance = 0;
 };
 

@@ -14,10 +14,10 @@
 namespace ocslam::eval {
 
 struct Reference {
-  std::string kind;                 ///< "truth", "map" or "gps"
-  std::vector<core::Pose2> poses;   ///< one per recording step
-  std::vector<char> valid;          ///< per step: 1 if poses[k] is a reference; empty = all
-  bool has_heading = true;          ///< false for GPS: position errors only
+  std::string kind;                ///< "truth", "map" or "gps"
+  std::vector<core::Pose2> poses;  ///< one per recording step
+  std::vector<char> valid;         ///< per step: 1 if poses[k] is a reference; empty = all
+  bool has_heading = true;         ///< false for GPS: position errors only
   std::map<int, Eigen::Vector2d> landmarks;
   /// Landmarks to score (empty: every landmark in `landmarks`).
   std::vector<int> scored_landmarks;
@@ -41,7 +41,8 @@ Reference gpsReference(const core::Recording& recording, const std::vector<Posit
                        double max_dt = 0.1, double max_gap = 0.5);
 
 /// A reference trajectory with one pose per step (a batch MAP solution) and its landmarks.
-Reference trajectoryReference(const core::Recording& recording, const std::vector<core::Pose2>& poses,
+Reference trajectoryReference(const core::Recording& recording,
+                              const std::vector<core::Pose2>& poses,
                               const std::map<int, Eigen::Vector2d>& landmarks,
                               std::vector<int> scored_landmarks = {});
 

@@ -43,14 +43,12 @@ std::string formatTable(const std::string& title, const std::vector<EstimatorRep
   };
   line("Robot position RMSE (m)",
        [&](const EstimatorReport& r) { return scored(r, r.errors.robot_position_rmse_m, 4); });
-  line("Robot heading RMSE (rad)",
-       [&](const EstimatorReport& r) {
-         return r.errors.has_heading ? scored(r, r.errors.robot_heading_rmse_rad, 4) : "-";
-       });
-  line("Robot pose NEES",
-       [&](const EstimatorReport& r) {
-         return r.errors.has_heading ? scored(r, r.errors.robot_pose_nees, 4) : "-";
-       });
+  line("Robot heading RMSE (rad)", [&](const EstimatorReport& r) {
+    return r.errors.has_heading ? scored(r, r.errors.robot_heading_rmse_rad, 4) : "-";
+  });
+  line("Robot pose NEES", [&](const EstimatorReport& r) {
+    return r.errors.has_heading ? scored(r, r.errors.robot_pose_nees, 4) : "-";
+  });
   line("Landmark position RMSE (m)", [&](const EstimatorReport& r) {
     return r.scored && r.errors.has_landmarks ? cell(r.errors.landmark_position_rmse_m, 4) : "-";
   });

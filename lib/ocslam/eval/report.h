@@ -23,7 +23,7 @@ struct EstimatorReport {
   int landmarks_mapped = -1;  ///< -1: not applicable (Monte-Carlo summaries)
   int failure_step = -1;      ///< first step that failed the numerical health checks
   std::string failure_reason;
-  int failed_runs = 0;        ///< Monte-Carlo: runs with a numerical failure (left out)
+  int failed_runs = 0;  ///< Monte-Carlo: runs with a numerical failure (left out)
   /// Data association (recordings without landmark ids): sightings matched to mapped
   /// landmarks, dropped as ambiguous, and provisional candidates dropped as clutter.
   bool associated = false;

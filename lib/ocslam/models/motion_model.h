@@ -43,7 +43,8 @@ class MotionModel {
   core::Pose2 propagate(const core::Pose2& x, const ControlVec& o, double dt) const;
 
   /// Phi_R(p_start, p_end) = [[I2, J (p_end - p_start)], [0, 1]] (docs/oc-ekf.md).
-  static Eigen::Matrix3d robotJacobian(const Eigen::Vector2d& p_start, const Eigen::Vector2d& p_end);
+  static Eigen::Matrix3d robotJacobian(const Eigen::Vector2d& p_start,
+                                       const Eigen::Vector2d& p_end);
 
   /// G_R = [[C(phi) dd/do], [ddphi/do]]: 3 x n_o noise Jacobian at heading phi.
   ControlJac noiseJacobian(double phi, const ControlVec& o, double dt) const;

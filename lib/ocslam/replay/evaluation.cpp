@@ -81,9 +81,9 @@ void writeTrajectoryCsv(const std::string& path, const EstimatorRun& run,
   char buf[512];
   for (std::size_t k = 0; k < run.result.trajectory.size(); ++k) {
     const StepEstimate& s = run.result.trajectory[k];
-    std::snprintf(buf, sizeof buf, "%zu,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g",
-                  k, s.t, s.x(0), s.x(1), s.x(2), s.P(0, 0), s.P(0, 1), s.P(0, 2), s.P(1, 1),
-                  s.P(1, 2), s.P(2, 2));
+    std::snprintf(buf, sizeof buf,
+                  "%zu,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g", k, s.t, s.x(0),
+                  s.x(1), s.x(2), s.P(0, 0), s.P(0, 1), s.P(0, 2), s.P(1, 1), s.P(1, 2), s.P(2, 2));
     out << buf;
     if (scored && reference->validAt(k)) {
       const core::Pose2& xt = reference->poses[k];
