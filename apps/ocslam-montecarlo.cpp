@@ -11,6 +11,7 @@
 #include <thread>
 
 #include "ocslam/app/app_main.h"
+#include "ocslam/app/options.h"
 #include "ocslam/estimators/estimator_factory.h"
 #include "ocslam/eval/report.h"
 #include "ocslam/io/atomic_file.h"
@@ -74,12 +75,7 @@ int main(int argc, char** argv) {
         "gate", po::bool_switch(&mc.estimator.gate), "chi-square gate on innovations")(
         "quiet,q", "print only the table");
     po::variables_map vm;
-    po::store(po::parse_command_line(argc, argv, desc), vm);
-    po::notify(vm);
-    if (vm.count("help")) {
-      std::cout << desc << "\n";
-      return app::kExitOk;
-    }
+    if (!app::parseOptions(argc, argv, desc, &vm)) return app::kExitOk;
     if (vm.count("quiet")) spdlog::set_level(spdlog::level::warn);
     if (mc.runs < 1) throw app::UsageError("--runs must be at least 1");
     if (mc.threads < 1) throw app::UsageError("--threads must be at least 1");

@@ -11,6 +11,7 @@
 #include <iostream>
 
 #include "ocslam/app/app_main.h"
+#include "ocslam/app/options.h"
 #include "ocslam/estimators/estimator_factory.h"
 #include "ocslam/eval/observability.h"
 #include "ocslam/io/atomic_file.h"
@@ -44,12 +45,7 @@ int main(int argc, char** argv) {
         "csv", po::value(&csv_path),
         "write step,estimator,nullspace_dim,sigma_min..., angle_to_true_rad as CSV");
     po::variables_map vm;
-    po::store(po::parse_command_line(argc, argv, desc), vm);
-    po::notify(vm);
-    if (vm.count("help")) {
-      std::cout << desc << "\n";
-      return app::kExitOk;
-    }
+    if (!app::parseOptions(argc, argv, desc, &vm)) return app::kExitOk;
     if (input.empty()) throw app::UsageError("--input is required");
     io::registerInputPath(input);
     io::DatasetOptions opt;

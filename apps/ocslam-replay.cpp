@@ -10,6 +10,7 @@
 #include <iostream>
 
 #include "ocslam/app/app_main.h"
+#include "ocslam/app/options.h"
 #include "ocslam/batch/map_reference.h"
 #include "ocslam/estimators/estimator_factory.h"
 #include "ocslam/eval/reference.h"
@@ -65,12 +66,7 @@ int main(int argc, char** argv) {
         "gate-probability", po::value(&est_opt.gate_probability)->default_value(0.997),
         "probability of the gate's chi-square quantile")("quiet,q", "print only the table");
     po::variables_map vm;
-    po::store(po::parse_command_line(argc, argv, desc), vm);
-    po::notify(vm);
-    if (vm.count("help")) {
-      std::cout << desc << "\n";
-      return app::kExitOk;
-    }
+    if (!app::parseOptions(argc, argv, desc, &vm)) return app::kExitOk;
     if (input.empty()) throw app::UsageError("--input is required");
     if (vm.count("quiet")) spdlog::set_level(spdlog::level::warn);
     io::registerInputPath(input);
