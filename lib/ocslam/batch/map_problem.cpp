@@ -1,0 +1,548 @@
+#include "ocslam/batch/map_problem.h"
+
+#include <ceres/ceres.h>
+
+#include <Eigen/Cholesky>
+#include <Eigen/Eigenvalues>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <memory>
+#include <stdexcept>
+#include <utility>
+
+#include "ocslam/core/angles.h"
+#include "ocslam/estimators/estimator_factory.h"
+#include "ocslam/models/range_bearing_model.h"
+#include "ocslam/replay/replay_engine.h"
+
+namespace ocslam::batch {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double secondsSince(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+
+// ---------------------------------------------------------------------------------------------
+// The pose manifold: x = [x, y, phi] with phi kept in (-pi, pi].
+
+/// Plus(x, delta) = [x + dx, y + dy, wrap(phi + dphi)]; Minus(y, x) = [y - x with the heading
+/// difference wrapped], so that a heading never drifts out of range and no step crosses +-pi.
+struct PlanarPosePlusMinus {
+  template <typename T>
+  bool Plus(const T* x, const T* delta, T* x_plus_delta) const {
+    x_plus_delta[0] = x[0] + delta[0];
+    x_plus_delta[1] = x[1] + delta[1];
+    x_plus_delta[2] = core::wrapAngle(x[2] + delta[2]);
+    return true;
+  }
+  template <typename T>
+  bool Minus(const T* y, const T* x, T* y_minus_x) const {
+    y_minus_x[0] = y[0] - x[0];
+    y_minus_x[1] = y[1] - x[1];
+    y_minus_x[2] = core::wrapAngle(y[2] - x[2]);
+    return true;
+  }
+};
+using PlanarPoseManifold = ceres::AutoDiffManifold<PlanarPosePlusMinus, 3, 3>;
+
+/// C(phi)^T v for jets: the global vector v expressed in the frame with heading phi.
+template <typename T>
+Eigen::Matrix<T, 2, 1> toBodyFrame(const T& phi, const Eigen::Matrix<T, 2, 1>& v) {
+  using std::cos;
+  using std::sin;
+  const T c = cos(phi), s = sin(phi);
+  return Eigen::Matrix<T, 2, 1>(c * v(0) + s * v(1), -s * v(0) + c * v(1));
+}
+
+// ---------------------------------------------------------------------------------------------
+// Factors. Each takes its measurement and the upper-triangular whitening W with
+// W^T W = Sigma^-1, and returns W (prediction - measurement) with every angle wrapped.
+
+/// Odometry from pose i to pose j = i + 1 (the paper's (10)): the pose increment
+/// e = [C(phi_i)^T (p_j - p_i) - d(o); wrap(phi_j - phi_i - dphi(o))] against the motion model's
+/// increment of the measured control o, whitened in the eigenbasis of its covariance
+/// Sigma = D Q D^T = V diag(lambda) V^T: r_n = (V^T e)_n / sigma_n with sigma_n = sqrt(lambda_n),
+/// or, for a direction no control noise reaches (lambda_n below lateral_sigma^2: the unicycle's
+/// and the car's lateral motion), sigma_n = the shared stiff sigma of the current stage.
+struct OdometryFactor {
+  OdometryFactor(const models::BodyIncrement& increment, const Eigen::Matrix3d& V,
+                 const Eigen::Vector3d& lambda, double degenerate_below, const double* stiff)
+      : d_(increment.d), dphi_(increment.dphi), V_(V), stiff_sigma_(stiff) {
+    for (int n = 0; n < 3; ++n) {
+      degenerate_[n] = !(lambda(n) >= degenerate_below * degenerate_below);
+      sigma_(n) = degenerate_[n] ? 0.0 : std::sqrt(lambda(n));
+    }
+  }
+
+  bool degenerate() const { return degenerate_[0] || degenerate_[1] || degenerate_[2]; }
+
+  template <typename T>
+  bool operator()(const T* x_i, const T* x_j, T* residual) const {
+    const Eigen::Matrix<T, 2, 1> dp(x_j[0] - x_i[0], x_j[1] - x_i[1]);
+    const Eigen::Matrix<T, 2, 1> d_hat = toBodyFrame(x_i[2], dp);
+    Eigen::Matrix<T, 3, 1> e;
+    e << d_hat(0) - T(d_(0)), d_hat(1) - T(d_(1)), core::wrapAngle(x_j[2] - x_i[2] - T(dphi_));
+    const Eigen::Matrix<T, 3, 1> e_eig = V_.transpose().cast<T>() * e;
+    for (int n = 0; n < 3; ++n)
+      residual[n] = e_eig(n) / T(degenerate_[n] ? *stiff_sigma_ : sigma_(n));
+    return true;
+  }
+
+ private:
+  Eigen::Vector2d d_;
+  double dphi_;
+  Eigen::Matrix3d V_;
+  Eigen::Vector3d sigma_;
+  bool degenerate_[3];
+  const double* stiff_sigma_;  ///< owned by solveMap, changed between continuation stages
+};
+
+/// Range-bearing observation (the paper's (17)): h(r) = [|r|, atan2(r_y, r_x)],
+/// r = C(phi)^T (p_L - p_R), bearing residual wrapped.
+struct RangeBearingFactor {
+  RangeBearingFactor(const Eigen::Vector2d& z, const Eigen::Matrix2d& W) : z_(z), W_(W) {}
+
+  template <typename T>
+  bool operator()(const T* x_R, const T* p_L, T* residual) const {
+    using std::atan2;
+    using std::sqrt;
+    const Eigen::Matrix<T, 2, 1> r =
+        toBodyFrame(x_R[2], Eigen::Matrix<T, 2, 1>(p_L[0] - x_R[0], p_L[1] - x_R[1]));
+    Eigen::Matrix<T, 2, 1> e;
+    e << sqrt(r.squaredNorm()) - T(z_(0)), core::wrapAngle(atan2(r(1), r(0)) - T(z_(1)));
+    Eigen::Map<Eigen::Matrix<T, 2, 1>> out(residual);
+    out = W_.cast<T>() * e;
+    return true;
+  }
+
+ private:
+  Eigen::Vector2d z_;
+  Eigen::Matrix2d W_;
+};
+
+/// Relative-position observation (the Victoria Park graph's LANDMARK records): h(r) = r.
+struct CartesianFactor {
+  CartesianFactor(const Eigen::Vector2d& z, const Eigen::Matrix2d& W) : z_(z), W_(W) {}
+
+  template <typename T>
+  bool operator()(const T* x_R, const T* p_L, T* residual) const {
+    const Eigen::Matrix<T, 2, 1> r =
+        toBodyFrame(x_R[2], Eigen::Matrix<T, 2, 1>(p_L[0] - x_R[0], p_L[1] - x_R[1]));
+    Eigen::Map<Eigen::Matrix<T, 2, 1>> out(residual);
+    out = W_.cast<T>() * (r - z_.cast<T>());
+    return true;
+  }
+
+ private:
+  Eigen::Vector2d z_;
+  Eigen::Matrix2d W_;
+};
+
+/// A KNOWN landmark (blueprint corner): (p_L - p_known) / sigma per axis.
+struct KnownLandmarkPrior {
+  KnownLandmarkPrior(const Eigen::Vector2d& p, double sigma) : p_(p), sigma_(sigma) {}
+
+  template <typename T>
+  bool operator()(const T* p_L, T* residual) const {
+    residual[0] = (p_L[0] - T(p_(0))) / T(sigma_);
+    residual[1] = (p_L[1] - T(p_(1))) / T(sigma_);
+    return true;
+  }
+
+ private:
+  Eigen::Vector2d p_;
+  double sigma_;
+};
+
+/// The START prior on pose 0: W [x - x0; y - y0; wrap(phi - phi0)].
+struct StartPrior {
+  StartPrior(const core::Pose2& x0, const Eigen::Matrix3d& W) : x0_(x0), W_(W) {}
+
+  template <typename T>
+  bool operator()(const T* x, T* residual) const {
+    Eigen::Matrix<T, 3, 1> e;
+    e << x[0] - T(x0_(0)), x[1] - T(x0_(1)), core::wrapAngle(x[2] - T(x0_(2)));
+    Eigen::Map<Eigen::Matrix<T, 3, 1>> out(residual);
+    out = W_.cast<T>() * e;
+    return true;
+  }
+
+ private:
+  core::Pose2 x0_;
+  Eigen::Matrix3d W_;
+};
+
+// ---------------------------------------------------------------------------------------------
+// Whitening.
+
+/// W upper triangular with W^T W = Sigma^-1 (Sigma positive definite): W = L^T for the Cholesky
+/// factor L L^T of Sigma^-1. Throws std::invalid_argument otherwise.
+template <int N>
+Eigen::Matrix<double, N, N> sqrtInformation(const Eigen::Matrix<double, N, N>& Sigma,
+                                            const char* what) {
+  const Eigen::LLT<Eigen::Matrix<double, N, N>> llt(Sigma.inverse());
+  if (!Sigma.allFinite() || llt.info() != Eigen::Success)
+    throw std::invalid_argument(std::string("batch MAP: ") + what +
+                                " covariance is not positive definite");
+  return llt.matrixU();
+}
+
+// ---------------------------------------------------------------------------------------------
+
+class ProgressCallback final : public ceres::IterationCallback {
+ public:
+  explicit ProgressCallback(const std::function<void(const IterationInfo&)>& f) : f_(f) {}
+  ceres::CallbackReturnType operator()(const ceres::IterationSummary& s) override {
+    IterationInfo info;
+    info.iteration = s.iteration;
+    info.cost = s.cost;
+    info.cost_change = s.cost_change;
+    info.gradient_max_norm = s.gradient_max_norm;
+    info.step_successful = s.step_is_successful;
+    info.cumulative_time_s = s.cumulative_time_in_seconds;
+    info.stage = stage_;
+    info.lateral_sigma = lateral_sigma_;
+    f_(info);
+    return ceres::SOLVER_CONTINUE;
+  }
+  void setStage(int stage, double lateral_sigma) {
+    stage_ = stage;
+    lateral_sigma_ = lateral_sigma;
+  }
+
+ private:
+  int stage_ = 0;
+  double lateral_sigma_ = 0.0;
+  const std::function<void(const IterationInfo&)>& f_;
+};
+
+enum class MeasurementKind { kRangeBearing, kCartesian };
+
+MeasurementKind measurementKind(const core::Recording& rec) {
+  if (dynamic_cast<const models::RangeBearingModel*>(rec.measurement.get()))
+    return MeasurementKind::kRangeBearing;
+  if (dynamic_cast<const models::CartesianModel*>(rec.measurement.get()))
+    return MeasurementKind::kCartesian;
+  throw std::invalid_argument("batch MAP: measurement model '" +
+                              (rec.measurement ? rec.measurement->name() : std::string("none")) +
+                              "' is not supported (range-bearing or cartesian)");
+}
+
+bool startIsTiny(const core::Recording& rec, double tiny_sigma) {
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(rec.start_cov);
+  if (!rec.start_cov.allFinite() || eig.info() != Eigen::Success) return true;
+  const Eigen::Vector3d lambda = eig.eigenvalues();
+  return lambda.minCoeff() <= 0.0 || std::sqrt(lambda.maxCoeff()) < tiny_sigma;
+}
+
+void validate(const core::Recording& rec, const MapOptions& o) {
+  if (rec.steps.empty()) throw std::invalid_argument("batch MAP: the recording has no steps");
+  if (!rec.motion || !rec.measurement)
+    throw std::invalid_argument("batch MAP: the recording has no motion or measurement model");
+  if (o.max_iterations < 0) throw std::invalid_argument("batch MAP: max_iterations < 0");
+  if (o.num_threads < 1) throw std::invalid_argument("batch MAP: num_threads < 1");
+  if (o.robust_loss && !(o.robust_scale > 0.0))
+    throw std::invalid_argument("batch MAP: robust_scale must be positive");
+  if (!(o.lateral_sigma > 0.0)) throw std::invalid_argument("batch MAP: lateral_sigma <= 0");
+  if (!(o.lateral_sigma_step > 1.0))
+    throw std::invalid_argument("batch MAP: lateral_sigma_step must be > 1");
+}
+
+}  // namespace
+
+const char* linearSolverName(LinearSolver solver) {
+  return solver == LinearSolver::kSparseSchur ? "sparse-schur" : "sparse-normal-cholesky";
+}
+
+std::optional<LinearSolver> linearSolverFromName(std::string_view name) {
+  if (name == "sparse-normal-cholesky") return LinearSolver::kSparseNormalCholesky;
+  if (name == "sparse-schur") return LinearSolver::kSparseSchur;
+  return std::nullopt;
+}
+
+double MapSummary::normalizedChi2() const {
+  const int dof = residuals - free_variables;
+  return dof > 0 ? 2.0 * final_cost / dof : std::numeric_limits<double>::quiet_NaN();
+}
+
+core::Recording firstSteps(const core::Recording& recording, int max_poses) {
+  core::Recording out = recording;
+  if (max_poses >= 0 && static_cast<std::size_t>(max_poses) < out.steps.size()) {
+    const bool truth = out.hasTruth();
+    out.steps.resize(max_poses);
+    if (truth) out.truth.resize(max_poses);
+  }
+  return out;
+}
+
+MapInitialGuess filterInitialGuess(const core::Recording& recording, const std::string& name) {
+  const auto estimator = estimators::makeEstimator(name, estimators::EstimatorOptions{});
+  const replay::ReplayResult run = replay::replay(recording, *estimator);
+  MapInitialGuess guess;
+  guess.poses.reserve(run.trajectory.size());
+  for (const replay::StepEstimate& s : run.trajectory) guess.poses.push_back(s.x);
+  for (const auto& [id, m] : run.final_map) guess.landmarks[id] = m.p;
+  return guess;
+}
+
+MapInitialGuess deadReckoningGuess(const core::Recording& recording) {
+  MapInitialGuess guess;
+  guess.poses.reserve(recording.steps.size());
+  core::Pose2 x = recording.start;
+  for (std::size_t k = 0; k < recording.steps.size(); ++k) {
+    if (k > 0) {
+      const core::Step& prev = recording.steps[k - 1];
+      x = recording.motion->propagate(x, prev.control, recording.steps[k].t - prev.t);
+    }
+    guess.poses.push_back(x);
+  }
+  return guess;
+}
+
+MapResult solveMap(const core::Recording& recording, const MapOptions& options) {
+  const core::Recording rec = firstSteps(recording, options.max_poses);
+  validate(rec, options);
+  const Clock::time_point t0 = Clock::now();
+  MapInitialGuess guess = options.init == Initialization::kFilter
+                              ? filterInitialGuess(rec, options.init_estimator)
+                              : deadReckoningGuess(rec);
+  const double init_time = secondsSince(t0);
+  MapResult result = solveMap(rec, guess, options);
+  result.summary.init_time_s = init_time;
+  result.summary.init =
+      options.init == Initialization::kFilter ? options.init_estimator : "dead-reckoning";
+  return result;
+}
+
+MapResult solveMap(const core::Recording& rec, const MapInitialGuess& guess,
+                   const MapOptions& options) {
+  validate(rec, options);
+  const MeasurementKind kind = measurementKind(rec);
+  const std::size_t n = rec.steps.size();
+  if (guess.poses.size() != n)
+    throw std::invalid_argument("batch MAP: the initial guess has " +
+                                std::to_string(guess.poses.size()) + " poses for " +
+                                std::to_string(n) + " steps");
+
+  MapResult result;
+  result.source = rec.source;
+  MapSummary& summary = result.summary;
+  summary.solver = linearSolverName(options.solver);
+  summary.init = "given";
+
+  // Variables. Poses in one array of 3n (stable addresses); landmarks in a map (stable nodes),
+  // initialised from the guess or, failing that, from their first sighting at the guess pose.
+  std::vector<double> poses(3 * n);
+  for (std::size_t k = 0; k < n; ++k) {
+    Eigen::Map<Eigen::Vector3d> x(&poses[3 * k]);
+    x = guess.poses[k];
+    poses[3 * k + 2] = core::wrapAngle(poses[3 * k + 2]);
+  }
+  std::map<int, Eigen::Vector2d> landmarks;
+  for (std::size_t k = 0; k < n; ++k)
+    for (const core::Observation& obs : rec.steps[k].observations) {
+      if (obs.landmark_id < 0 || landmarks.count(obs.landmark_id)) continue;
+      const auto it = guess.landmarks.find(obs.landmark_id);
+      landmarks[obs.landmark_id] = it != guess.landmarks.end()
+                                       ? it->second
+                                       : rec.measurement->inverse(guess.poses[k], obs.z);
+    }
+
+  // The manifold and the loss (if any) are shared by many blocks and outlive the problem.
+  PlanarPoseManifold pose_manifold;
+  std::unique_ptr<ceres::LossFunction> loss;
+  if (options.robust_loss) loss = std::make_unique<ceres::HuberLoss>(options.robust_scale);
+  ceres::Problem::Options problem_options;
+  problem_options.manifold_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
+  problem_options.loss_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
+  ceres::Problem problem(problem_options);
+  for (std::size_t k = 0; k < n; ++k) problem.AddParameterBlock(&poses[3 * k], 3, &pose_manifold);
+  for (auto& [id, p] : landmarks) problem.AddParameterBlock(p.data(), 2);
+
+  // Gauge. The graph is invariant to a rigid motion of everything; START's prior fixes it, or,
+  // when that prior is tiny (the Victoria Park graph's 1e-5) or absent, pose 0 is held
+  // constant at START, which fixes the same gauge without a near-singular prior.
+  const bool fix_first =
+      options.gauge == Gauge::kFixFirstPose ||
+      (options.gauge == Gauge::kAuto && startIsTiny(rec, options.tiny_start_sigma));
+  summary.first_pose_fixed = fix_first;
+  if (fix_first) {
+    Eigen::Map<Eigen::Vector3d> x0(&poses[0]);
+    x0 = rec.start;
+    x0(2) = core::wrapAngle(x0(2));
+    problem.SetParameterBlockConstant(&poses[0]);
+  } else {
+    problem.AddResidualBlock(new ceres::AutoDiffCostFunction<StartPrior, 3, 3>(new StartPrior(
+                                 rec.start, sqrtInformation<3>(rec.start_cov, "START"))),
+                             nullptr, &poses[0]);
+  }
+
+  // Odometry: step k's control moves pose k to pose k + 1; the last step's is never applied.
+  double stiff_sigma = options.lateral_sigma;  // the current stage's (see the continuation below)
+  bool any_degenerate = false;
+  for (std::size_t k = 0; k + 1 < n; ++k) {
+    const core::Step& s = rec.steps[k];
+    const double dt = rec.steps[k + 1].t - s.t;
+    const ControlJac D = rec.motion->incrementJacobian(s.control, dt);
+    const Eigen::Matrix3d Sigma = D * s.Q * D.transpose();
+    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(0.5 * (Sigma + Sigma.transpose()));
+    if (!Sigma.allFinite() || eig.info() != Eigen::Success)
+      throw std::invalid_argument("batch MAP: odometry covariance of step " + std::to_string(k) +
+                                  " is not finite");
+    auto* factor = new OdometryFactor(rec.motion->increment(s.control, dt), eig.eigenvectors(),
+                                      eig.eigenvalues(), options.lateral_sigma, &stiff_sigma);
+    any_degenerate = any_degenerate || factor->degenerate();
+    problem.AddResidualBlock(new ceres::AutoDiffCostFunction<OdometryFactor, 3, 3, 3>(factor),
+                             nullptr, &poses[3 * k], &poses[3 * (k + 1)]);
+    ++summary.odometry_factors;
+  }
+
+  // Observations with known correspondence.
+  for (std::size_t k = 0; k < n; ++k)
+    for (const core::Observation& obs : rec.steps[k].observations) {
+      if (obs.landmark_id < 0) {
+        ++summary.observations_without_id;
+        continue;
+      }
+      if (obs.z.size() != 2 || obs.R.rows() != 2 || obs.R.cols() != 2)
+        throw std::invalid_argument("batch MAP: observation is not 2-D");
+      const Eigen::Vector2d z = obs.z;
+      const Eigen::Matrix2d W = sqrtInformation<2>(Eigen::Matrix2d(obs.R), "measurement");
+      ceres::CostFunction* cost =
+          kind == MeasurementKind::kRangeBearing
+              ? static_cast<ceres::CostFunction*>(
+                    new ceres::AutoDiffCostFunction<RangeBearingFactor, 2, 3, 2>(
+                        new RangeBearingFactor(z, W)))
+              : new ceres::AutoDiffCostFunction<CartesianFactor, 2, 3, 2>(
+                    new CartesianFactor(z, W));
+      problem.AddResidualBlock(cost, loss.get(), &poses[3 * k],
+                               landmarks.at(obs.landmark_id).data());
+      ++summary.measurement_factors;
+    }
+
+  for (auto& [id, p] : landmarks) {
+    const auto it = rec.known.find(id);
+    if (it == rec.known.end()) continue;
+    if (!(it->second.sigma > 0.0))
+      throw std::invalid_argument("batch MAP: KNOWN landmark " + std::to_string(id) +
+                                  " has a non-positive sigma");
+    problem.AddResidualBlock(new ceres::AutoDiffCostFunction<KnownLandmarkPrior, 2, 2>(
+                                 new KnownLandmarkPrior(it->second.p, it->second.sigma)),
+                             nullptr, p.data());
+    ++summary.known_priors;
+  }
+
+  // Solver.
+  ceres::Solver::Options so;
+  so.minimizer_type = ceres::TRUST_REGION;
+  so.trust_region_strategy_type = ceres::LEVENBERG_MARQUARDT;
+  so.sparse_linear_algebra_library_type = ceres::SUITE_SPARSE;
+  so.max_num_iterations = options.max_iterations;
+  so.num_threads = options.num_threads;
+  so.function_tolerance = options.function_tolerance;
+  so.gradient_tolerance = options.gradient_tolerance;
+  so.parameter_tolerance = options.parameter_tolerance;
+  so.minimizer_progress_to_stdout = false;
+  so.logging_type = ceres::SILENT;
+  if (options.solver == LinearSolver::kSparseSchur) {
+    // Landmarks only touch poses, so they form an independent set: eliminate them first.
+    so.linear_solver_type = ceres::SPARSE_SCHUR;
+    auto ordering = std::make_shared<ceres::ParameterBlockOrdering>();
+    for (auto& [id, p] : landmarks) ordering->AddElementToGroup(p.data(), 0);
+    for (std::size_t k = 0; k < n; ++k) ordering->AddElementToGroup(&poses[3 * k], 1);
+    so.linear_solver_ordering = ordering;
+  } else {
+    so.linear_solver_type = ceres::SPARSE_NORMAL_CHOLESKY;
+  }
+  std::unique_ptr<ProgressCallback> progress;
+  if (options.on_iteration) {
+    progress = std::make_unique<ProgressCallback>(options.on_iteration);
+    so.callbacks.push_back(progress.get());
+  }
+  std::string why;
+  if (!so.IsValid(&why)) throw std::runtime_error("batch MAP: invalid Ceres options: " + why);
+
+  // Continuation on the stiff sigma. Started from a filter's poses, which move sideways, a
+  // 1e-6 m lateral sigma makes the initial cost ~1e10 and Levenberg-Marquardt crawls along the
+  // curved constraint (a few mrad of heading per step; hundreds of iterations). Solving first
+  // with a soft lateral sigma and tightening it by lateral_sigma_step per stage reaches the same
+  // optimum in a few iterations per stage. Models without a degenerate direction (relative-pose
+  // odometry) need one stage only.
+  std::vector<double> schedule;
+  if (any_degenerate)
+    for (double sigma = options.lateral_sigma_start; sigma > options.lateral_sigma;
+         sigma /= options.lateral_sigma_step)
+      schedule.push_back(sigma);
+  schedule.push_back(options.lateral_sigma);
+
+  // The initial cost is that of the final (stiffest) problem at the initial guess.
+  problem.Evaluate(ceres::Problem::EvaluateOptions(), &summary.initial_cost, nullptr, nullptr,
+                   nullptr);
+  ceres::Solver::Summary cs;
+  for (std::size_t stage = 0; stage < schedule.size(); ++stage) {
+    stiff_sigma = schedule[stage];
+    if (progress) progress->setStage(static_cast<int>(stage), stiff_sigma);
+    ceres::Solve(so, &problem, &cs);
+    summary.stages.push_back({stiff_sigma, cs.num_successful_steps + cs.num_unsuccessful_steps,
+                              cs.initial_cost, cs.final_cost, cs.total_time_in_seconds,
+                              cs.BriefReport()});
+    summary.iterations += summary.stages.back().iterations;
+    summary.solver_time_s += cs.total_time_in_seconds;
+    if (!cs.IsSolutionUsable()) break;
+  }
+  summary.brief_report = cs.BriefReport();
+  summary.full_report = cs.FullReport();
+  summary.usable = cs.IsSolutionUsable();
+  summary.converged = cs.termination_type == ceres::CONVERGENCE;
+  summary.final_cost = cs.final_cost;
+  summary.residuals = cs.num_residuals_reduced;
+  summary.free_variables = cs.num_effective_parameters_reduced;
+
+  result.poses.resize(n);
+  for (std::size_t k = 0; k < n; ++k) {
+    result.poses[k].t = rec.steps[k].t;
+    result.poses[k].x = Eigen::Map<const Eigen::Vector3d>(&poses[3 * k]);
+    result.poses[k].x(2) = core::wrapAngle(result.poses[k].x(2));
+  }
+  result.landmarks = landmarks;
+
+  if (options.compute_covariance && summary.usable) {
+    // Marginals of every variable's own block. ceres::Covariance returns row-major blocks that
+    // are symmetric only to rounding: read them row-major and symmetrise (the reference file
+    // stores the upper triangle). A constant pose has zero covariance.
+    const Clock::time_point tc = Clock::now();
+    ceres::Covariance::Options co;
+    co.algorithm_type = ceres::SPARSE_QR;
+    co.sparse_linear_algebra_library_type = ceres::SUITE_SPARSE;
+    co.num_threads = options.num_threads;
+    co.apply_loss_function = true;
+    ceres::Covariance covariance(co);
+    std::vector<std::pair<const double*, const double*>> blocks;
+    for (std::size_t k = fix_first ? 1 : 0; k < n; ++k)
+      blocks.emplace_back(&poses[3 * k], &poses[3 * k]);
+    for (const auto& [id, p] : landmarks) blocks.emplace_back(p.data(), p.data());
+    if (!covariance.Compute(blocks, &problem))
+      throw std::runtime_error("batch MAP: ceres::Covariance failed (rank-deficient problem?)");
+    using RowMajor3 = Eigen::Matrix<double, 3, 3, Eigen::RowMajor>;
+    using RowMajor2 = Eigen::Matrix<double, 2, 2, Eigen::RowMajor>;
+    result.pose_covariances.assign(n, Eigen::Matrix3d::Zero());
+    for (std::size_t k = fix_first ? 1 : 0; k < n; ++k) {
+      RowMajor3 C;
+      covariance.GetCovarianceBlockInTangentSpace(&poses[3 * k], &poses[3 * k], C.data());
+      result.pose_covariances[k] = 0.5 * (C + C.transpose());
+    }
+    for (const auto& [id, p] : landmarks) {
+      RowMajor2 C;
+      covariance.GetCovarianceBlock(p.data(), p.data(), C.data());
+      result.landmark_covariances[id] = 0.5 * (C + C.transpose());
+    }
+    result.has_covariance = true;
+    summary.covariance_time_s = secondsSince(tc);
+  }
+  return result;
+}
+
+}  // namespace ocslam::batch

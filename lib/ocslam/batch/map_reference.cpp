@@ -1,0 +1,231 @@
+#include "ocslam/batch/map_reference.h"
+
+#include <cmath>
+#include <cstdio>
+#include <sstream>
+#include <stdexcept>
+
+#include "ocslam/core/angles.h"
+#include "ocslam/io/atomic_file.h"
+#include "ocslam/io/input_error.h"
+#include "ocslam/io/line_reader.h"
+
+namespace ocslam::batch {
+namespace {
+
+/// %.17g: 17 significant digits always read back to the same double.
+void put(std::string& out, double v) {
+  if (!std::isfinite(v))
+    throw std::invalid_argument("MAP reference: cannot write a non-finite number");
+  char buf[32];
+  std::snprintf(buf, sizeof buf, " %.17g", v);
+  out += buf;
+}
+
+/// The parser: one method per record, every failure "file:line: expected ...".
+class ReferenceParser {
+ public:
+  explicit ReferenceParser(const std::string& path) : in_(path) {}
+
+  MapReference parse() {
+    if (!in_.next())
+      throw io::InputError(in_.path(), in_.lineNumber() + 1,
+                           std::string("expected '") + kMapReferenceFormatLine +
+                               "' as the first record, found the end of the file");
+    if (!(in_.size() == 3 && in_.token(0) == "FORMAT" && in_.token(1) == "ocslam-reference" &&
+          in_.token(2) == "1"))
+      in_.fail(std::string("expected '") + kMapReferenceFormatLine + "' as the first record");
+    while (in_.next()) {
+      const std::string_view tag = in_.token(0);
+      if (tag == "POSE") {
+        pose();
+      } else if (tag == "POSE_COV") {
+        poseCov();
+      } else if (tag == "LANDMARK") {
+        landmark();
+      } else if (tag == "LANDMARK_COV") {
+        landmarkCov();
+      } else {
+        in_.fail("expected POSE, POSE_COV, LANDMARK or LANDMARK_COV, found '" +
+                 std::string(tag.substr(0, 40)) + "'");
+      }
+      last_tag_ = std::string(tag);
+    }
+    if (ref_.poses.empty())
+      throw io::InputError(in_.path(), in_.lineNumber() + 1,
+                           "expected at least one POSE record, found the end of the file");
+    return std::move(ref_);
+  }
+
+ private:
+  void fields(std::size_t n, const char* record) const {
+    if (in_.size() != n)
+      in_.fail(std::string("expected ") + record + " (" + std::to_string(n) + " fields), found " +
+               std::to_string(in_.size()) + " fields");
+  }
+
+  double number(std::size_t i, const char* name) const {
+    double v = 0.0;
+    if (!io::parseDouble(in_.token(i), &v))
+      in_.fail(std::string("expected a finite number for ") + name + " (field " +
+               std::to_string(i + 1) + "), found '" + std::string(in_.token(i).substr(0, 40)) +
+               "'");
+    return v;
+  }
+
+  double variance(std::size_t i, const char* name) const {
+    const double v = number(i, name);
+    if (v < 0.0) in_.fail(std::string("expected a non-negative variance ") + name);
+    return v;
+  }
+
+  int id(std::size_t i) const {
+    std::int64_t v = 0;
+    if (!io::parseInt(in_.token(i), &v) || v < 0 || v > 2147483647)
+      in_.fail("expected a landmark id (integer >= 0), found '" +
+               std::string(in_.token(i).substr(0, 40)) + "'");
+    return static_cast<int>(v);
+  }
+
+  void pose() {
+    fields(5, "POSE t x y phi");
+    ReferencePose p;
+    p.t = number(1, "t");
+    p.x = core::Pose2(number(2, "x"), number(3, "y"), number(4, "phi"));
+    if (!(p.x(2) >= -core::kPi && p.x(2) <= core::kPi))
+      in_.fail("expected phi in [-pi, pi], found " + std::string(in_.token(4)));
+    if (!ref_.poses.empty() && p.t < ref_.poses.back().t)
+      in_.fail("expected POSE times in step order (non-decreasing), found t " +
+               std::string(in_.token(1)) + " after a larger one");
+    ref_.poses.push_back(p);
+  }
+
+  void poseCov() {
+    fields(8, "POSE_COV t c_xx c_xy c_xphi c_yy c_yphi c_phiphi");
+    if (last_tag_ != "POSE" || number(1, "t") != ref_.poses.back().t)
+      in_.fail("expected POSE_COV right after the POSE record with the same t");
+    Eigen::Matrix3d C;
+    const double xx = variance(2, "c_xx"), xy = number(3, "c_xy"), xp = number(4, "c_xphi");
+    const double yy = variance(5, "c_yy"), yp = number(6, "c_yphi");
+    const double pp = variance(7, "c_phiphi");
+    C << xx, xy, xp, xy, yy, yp, xp, yp, pp;
+    ref_.poses.back().cov = C;
+  }
+
+  void landmark() {
+    fields(4, "LANDMARK id x y");
+    const int i = id(1);
+    if (ref_.landmarks.count(i))
+      in_.fail("expected each landmark id once, found " + std::to_string(i) + " again");
+    ref_.landmarks[i].p = Eigen::Vector2d(number(2, "x"), number(3, "y"));
+    last_landmark_ = i;
+  }
+
+  void landmarkCov() {
+    fields(5, "LANDMARK_COV id c_xx c_xy c_yy");
+    if (last_tag_ != "LANDMARK" || id(1) != last_landmark_)
+      in_.fail("expected LANDMARK_COV right after the LANDMARK record with the same id");
+    Eigen::Matrix2d C;
+    const double xx = variance(2, "c_xx"), xy = number(3, "c_xy"), yy = variance(4, "c_yy");
+    C << xx, xy, xy, yy;
+    ref_.landmarks[last_landmark_].cov = C;
+  }
+
+  io::LineReader in_;
+  MapReference ref_;
+  std::string last_tag_;
+  int last_landmark_ = -1;
+};
+
+std::string summaryComment(const MapResult& r) {
+  const MapSummary& s = r.summary;
+  std::ostringstream c;
+  c.precision(10);
+  c << "batch MAP of " << (r.source.empty() ? std::string("(unnamed recording)") : r.source) << "\n"
+    << "solver " << s.solver << ", init " << s.init << ", gauge "
+    << (s.first_pose_fixed ? "first pose constant" : "START prior") << "\n"
+    << "iterations " << s.iterations << ", initial cost " << s.initial_cost << ", final cost "
+    << s.final_cost << ", normalised chi2 " << s.normalizedChi2() << "\n"
+    << "residuals " << s.residuals << ", free variables " << s.free_variables << ", converged "
+    << (s.converged ? "yes" : "no");
+  return c.str();
+}
+
+}  // namespace
+
+MapReference toMapReference(const MapResult& result) {
+  MapReference ref;
+  ref.poses.reserve(result.poses.size());
+  for (std::size_t k = 0; k < result.poses.size(); ++k) {
+    ReferencePose p;
+    p.t = result.poses[k].t;
+    p.x = result.poses[k].x;
+    if (result.has_covariance && k < result.pose_covariances.size())
+      p.cov = result.pose_covariances[k];
+    ref.poses.push_back(p);
+  }
+  for (const auto& [id, p] : result.landmarks) {
+    ReferenceLandmark l;
+    l.p = p;
+    const auto it = result.landmark_covariances.find(id);
+    if (result.has_covariance && it != result.landmark_covariances.end()) l.cov = it->second;
+    ref.landmarks[id] = l;
+  }
+  return ref;
+}
+
+std::string mapReferenceText(const MapReference& reference, const std::string& comment) {
+  std::string out = std::string(kMapReferenceFormatLine) + "\n";
+  std::istringstream lines(comment);
+  for (std::string line; std::getline(lines, line);) out += "# " + line + "\n";
+  out += "# POSE t x y phi | POSE_COV t c_xx c_xy c_xphi c_yy c_yphi c_phiphi\n";
+  for (std::size_t k = 0; k < reference.poses.size(); ++k) {
+    const ReferencePose& p = reference.poses[k];
+    if (k > 0 && p.t < reference.poses[k - 1].t)
+      throw std::invalid_argument("MAP reference: pose times decrease");
+    out += "POSE";
+    put(out, p.t);
+    put(out, p.x(0));
+    put(out, p.x(1));
+    put(out, core::wrapAngle(p.x(2)));
+    out += "\n";
+    if (p.cov) {
+      const Eigen::Matrix3d& C = *p.cov;
+      out += "POSE_COV";
+      put(out, p.t);
+      for (const double v : {C(0, 0), C(0, 1), C(0, 2), C(1, 1), C(1, 2), C(2, 2)}) put(out, v);
+      out += "\n";
+    }
+  }
+  out += "# LANDMARK id x y | LANDMARK_COV id c_xx c_xy c_yy\n";
+  for (const auto& [id, l] : reference.landmarks) {
+    if (id < 0) throw std::invalid_argument("MAP reference: negative landmark id");
+    const std::string sid = " " + std::to_string(id);
+    out += "LANDMARK" + sid;
+    put(out, l.p(0));
+    put(out, l.p(1));
+    out += "\n";
+    if (l.cov) {
+      out += "LANDMARK_COV" + sid;
+      for (const double v : {(*l.cov)(0, 0), (*l.cov)(0, 1), (*l.cov)(1, 1)}) put(out, v);
+      out += "\n";
+    }
+  }
+  return out;
+}
+
+void writeMapReference(const MapReference& reference, const std::string& path,
+                       const std::string& comment) {
+  const std::string text = mapReferenceText(reference, comment);  // all checks before the file
+  io::AtomicFile file(path);
+  file.stream() << text;
+  file.commit();
+}
+
+void writeMapReference(const MapResult& result, const std::string& path) {
+  writeMapReference(toMapReference(result), path, summaryComment(result));
+}
+
+MapReference loadMapReference(const std::string& path) { return ReferenceParser(path).parse(); }
+
+}  // namespace ocslam::batch

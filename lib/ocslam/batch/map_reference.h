@@ -1,0 +1,62 @@
+#pragma once
+// The MAP reference file (docs/map.md, "MAP reference"): what ocslam-map writes and what
+// filters are scored against. Text, one record per line, '#' starts a comment:
+//
+//   FORMAT ocslam-reference 1                           first record, exactly once
+//   POSE t x y phi                                      one per step, in step order (t
+//                                                       non-decreasing, phi in [-pi, pi])
+//   POSE_COV t c_xx c_xy c_xphi c_yy c_yphi c_phiphi    optional, right after its POSE (same t)
+//   LANDMARK id x y                                     id >= 0, each id once
+//   LANDMARK_COV id c_xx c_xy c_yy                      optional, right after its LANDMARK
+//
+// Numbers are written with 17 significant digits, so a file reads back bit-identical.
+
+#include <Eigen/Core>
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "ocslam/batch/map_problem.h"
+#include "ocslam/core/pose2.h"
+
+namespace ocslam::batch {
+
+/// The only format line loadMapReference accepts.
+inline constexpr const char* kMapReferenceFormatLine = "FORMAT ocslam-reference 1";
+
+struct ReferencePose {
+  double t = 0.0;
+  core::Pose2 x = core::Pose2::Zero();
+  std::optional<Eigen::Matrix3d> cov;  ///< [x, y, phi] marginal covariance, if written
+};
+
+struct ReferenceLandmark {
+  Eigen::Vector2d p = Eigen::Vector2d::Zero();
+  std::optional<Eigen::Matrix2d> cov;
+};
+
+struct MapReference {
+  std::vector<ReferencePose> poses;            ///< in step order
+  std::map<int, ReferenceLandmark> landmarks;  ///< by id
+};
+
+/// The reference a MAP result makes (covariances if it has them).
+MapReference toMapReference(const MapResult& result);
+
+/// The file's text. `comment` (may be empty or several lines) is written as '#' lines after the
+/// FORMAT line. Throws std::invalid_argument for what the format cannot hold (a non-finite
+/// number, a negative landmark id, decreasing times).
+std::string mapReferenceText(const MapReference& reference, const std::string& comment = "");
+
+/// Writes the reference through io::AtomicFile (nothing is left under `path` on failure), with
+/// the source and the solver summary as comments.
+void writeMapReference(const MapResult& result, const std::string& path);
+void writeMapReference(const MapReference& reference, const std::string& path,
+                       const std::string& comment = "");
+
+/// Reads a reference file; throws io::InputError "file:line: expected ..." on anything the
+/// format above does not allow.
+MapReference loadMapReference(const std::string& path);
+
+}  // namespace ocslam::batch
