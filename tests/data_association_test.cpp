@@ -326,6 +326,25 @@ TEST(DataAssociationReplay, SimulatedCircleRecoversTheCorrespondencesForEveryEst
   }
 }
 
+TEST(DataAssociationReplay, TheOcEkfGetsThePredictedIdsOfTheNextPose) {
+  // The OC-EKF's propagation linearises at a point that depends on the next pose's landmarks;
+  // without the predicted ids it falls back to the current estimate, so the runs differ.
+  std::vector<int> truth_ids;
+  int clutter = 0;
+  const core::Recording rec = strippedCircleWithClutter(&truth_ids, &clutter);
+  core::Pose2 final_pose[2];
+  for (int predict = 0; predict < 2; ++predict) {
+    auto est = estimators::makeEstimator("oc-ekf", {});
+    DataAssociator assoc;
+    replay::ReplayOptions options;
+    options.associator = &assoc;
+    options.predict_next_ids = predict == 1;
+    final_pose[predict] = replay::replay(rec, *est, options).trajectory.back().x;
+  }
+  EXPECT_GT((final_pose[1] - final_pose[0]).norm(), 1e-9);
+  EXPECT_LT((final_pose[1] - rec.truth.back()).head<2>().norm(), 0.5);
+}
+
 TEST(DataAssociationReplay, WithoutAnAssociatorUnassociatedObservationsAreSkipped) {
   std::vector<int> truth_ids;
   int clutter = 0;

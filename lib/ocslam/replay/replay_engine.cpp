@@ -2,6 +2,8 @@
 
 #include <time.h>
 
+#include "ocslam/estimators/ekf.h"
+
 namespace ocslam::replay {
 namespace {
 
@@ -17,6 +19,12 @@ association::RobotPrediction predictRobot(const estimators::SlamState& s,
   const ControlJac G = motion.noiseJacobian(x(2), prev.control, dt);
   robot.P_RR = robot.Phi * s.robotCov() * robot.Phi.transpose() + G * prev.Q * G.transpose();
   return robot;
+}
+
+/// Only the OC-EKF's propagation reads next_ids (its constrained linearisation point).
+bool readsNextIds(const estimators::Estimator& estimator) {
+  const auto* ekf = dynamic_cast<const estimators::Ekf*>(&estimator);
+  return ekf && ekf->policy() == estimators::LinearizationPoint::kObservabilityConstrained;
 }
 
 }  // namespace
@@ -42,6 +50,7 @@ ReplayResult replay(const core::Recording& recording, estimators::Estimator& est
   result.trajectory.reserve(recording.steps.size());
   std::vector<int> next_ids;
   std::vector<core::Observation> frame;
+  const bool predict_next_ids = associator && options.predict_next_ids && readsNextIds(estimator);
   double cpu = 0.0, association_cpu = 0.0;
 
   double t0 = threadCpuSeconds();
@@ -72,7 +81,7 @@ ReplayResult replay(const core::Recording& recording, estimators::Estimator& est
         const core::Step& prev = recording.steps[k - 1];
         const double dt = step.t - prev.t;
         next_ids.clear();
-        if (options.predict_next_ids && !frame.empty()) {
+        if (predict_next_ids && !frame.empty()) {
           const double ta = threadCpuSeconds();
           associator->predictIds(estimator.state(), *recording.measurement,
                                  predictRobot(estimator.state(), *recording.motion, prev, dt),

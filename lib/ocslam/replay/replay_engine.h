@@ -8,8 +8,9 @@
 // accepted ones observed: first those of landmarks already in the state, then the new ones.
 // The association is part of the estimator's work, so its CPU time counts in cpu_time_s (and is
 // also reported alone). The OC-EKF's propagation needs the ids of the next pose's landmarks
-// before the association runs; they are guessed by DataAssociator::predictIds against an
-// EKF-style prediction of the robot (ReplayOptions::predict_next_ids), for every estimator.
+// before the association runs; for it (the only estimator that reads them) they are guessed by
+// DataAssociator::predictIds against an EKF-style prediction of the robot
+// (ReplayOptions::predict_next_ids); the other estimators get no ids and skip that pass.
 // Without an associator, observations with landmark_id < 0 are skipped by the estimators.
 
 #include <Eigen/Core>
@@ -61,8 +62,8 @@ struct ReplayOptions {
   /// Associates every step's observations (not owned; reset at the start). nullptr: the
   /// recording's ids are used as they are.
   association::DataAssociator* associator = nullptr;
-  /// With an associator: guess the next pose's landmark ids before each propagation (see above);
-  /// false passes the estimator no ids.
+  /// With an associator: guess the next pose's landmark ids before each propagation of an
+  /// estimator that reads them (the OC-EKF; see above); false passes no ids.
   bool predict_next_ids = true;
 };
 
