@@ -11,6 +11,7 @@
 #include <string>
 
 #include "ocslam/app/app_main.h"
+#include "ocslam/app/options.h"
 #include "ocslam/batch/map_problem.h"
 #include "ocslam/batch/map_reference.h"
 #include "ocslam/estimators/estimator_factory.h"
@@ -57,12 +58,7 @@ int main(int argc, char** argv) {
         "threads", po::value(&opt.num_threads)->default_value(1), "Ceres threads")(
         "quiet,q", "no progress messages");
     po::variables_map vm;
-    po::store(po::parse_command_line(argc, argv, desc), vm);
-    po::notify(vm);
-    if (vm.count("help")) {
-      std::cout << desc << "\n";
-      return app::kExitOk;
-    }
+    if (!app::parseOptions(argc, argv, desc, &vm)) return app::kExitOk;
     if (input.empty()) throw app::UsageError("--input is required");
     spdlog::set_default_logger(spdlog::stderr_color_mt("ocslam-map"));
     if (vm.count("quiet")) spdlog::set_level(spdlog::level::warn);

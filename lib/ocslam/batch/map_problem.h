@@ -5,11 +5,12 @@
 // the paper's Section VIII-A uses its batch MAP. Factors (docs/map.md, "Factors"):
 //
 //   odometry     one per propagation k -> k+1, from the recording's own motion model and noise:
-//                e = W_k [C(phi_k)^T (p_k+1 - p_k) - d(o_k); wrap(phi_k+1 - phi_k - dphi(o_k))]
-//                with W_k^T W_k = (D_k Q_k D_k^T)^-1, D_k = d[d; dphi]/do (motion_model.h).
-//                D Q D^T is rank 2 for the unicycle and the Ackermann car (no lateral motion);
-//                its eigenvalues are floored at lateral_sigma^2, so these factors are the two
-//                noise directions plus a stiff term on the direction no control moves.
+//                e = [C(phi_k)^T (p_k+1 - p_k) - d(o_k); wrap(phi_k+1 - phi_k - dphi(o_k))],
+//                whitened in the eigenbasis of its covariance D Q D^T, D = d[d; dphi]/do
+//                (motion_model.h). D Q D^T is rank 2 for the unicycle and the Ackermann car (no
+//                lateral motion): a direction no control noise reaches gets a stiff sigma
+//                (lateral_sigma, 1e-6 m), approached by continuation from a soft one. The
+//                relative-pose model's full-rank Q gives the plain whitened residual.
 //   measurement  one per observation with landmark_id >= 0, whitened by its R:
 //                range-bearing (bearing wrapped) or Cartesian, r = C(phi)^T (p_L - p_R).
 //   known        (p_L - p_known) / sigma for every observed KNOWN landmark.

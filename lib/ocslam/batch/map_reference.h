@@ -1,5 +1,5 @@
 #pragma once
-// The MAP reference file (docs/map.md, "MAP reference"): what ocslam-map writes and what
+// The MAP reference file (docs/formats.md, "MAP reference"): what ocslam-map writes and what
 // filters are scored against. Text, one record per line, '#' starts a comment:
 //
 //   FORMAT ocslam-reference 1                           first record, exactly once
