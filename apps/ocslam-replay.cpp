@@ -16,6 +16,7 @@
 #include "ocslam/eval/reference.h"
 #include "ocslam/io/atomic_file.h"
 #include "ocslam/io/dataset.h"
+#include "ocslam/io/input_error.h"
 #include "ocslam/io/position_fixes.h"
 #include "ocslam/replay/evaluation.h"
 
@@ -96,6 +97,11 @@ int main(int argc, char** argv) {
     bool scored = false;
     if (!reference_path.empty()) {
       const batch::MapReference ref = batch::loadMapReference(reference_path);
+      if (ref.poses.size() < rec.steps.size())
+        throw io::InputError(reference_path, 0,
+                             "expected " + std::to_string(rec.steps.size()) +
+                                 " POSE records (one per step of the input), found " +
+                                 std::to_string(ref.poses.size()));
       std::vector<int> ids;
       const bool known_only = landmarks == "known" || (landmarks == "auto" && !rec.known.empty());
       if (landmarks != "known" && landmarks != "all" && landmarks != "auto")
