@@ -3,6 +3,7 @@
 #include <Eigen/Cholesky>
 #include <Eigen/LU>
 #include <Eigen/SVD>
+#include <cmath>
 #include <stdexcept>
 
 #include "ocslam/estimators/unscented_transform.h"
@@ -10,33 +11,60 @@
 namespace ocslam::estimators {
 namespace {
 
-using Points = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxSigmaDim,
-                             2 * kMaxSigmaDim + 1>;
-using OutPoints = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 3, 2 * kMaxSigmaDim + 1>;
-using OutVec = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 3, 1>;
-using OutCov = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 3, 3>;
-using OutCross = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 3, kMaxSigmaDim>;
+// Every transform of this filter is over a handful of dimensions (5, 6 or 7 inputs, 1 to 3
+// outputs), so the sigma-point work is instantiated for the sizes that occur, with fixed-size
+// Eigen types the compiler unrolls; Eigen::Dynamic (with the kMaxSigmaDim bound) serves any other.
+template <int N>
+struct Sigma {
+  static constexpr int kMax = N == Eigen::Dynamic ? kMaxSigmaDim : N;
+  static constexpr int kCols = N == Eigen::Dynamic ? Eigen::Dynamic : 2 * N + 1;
+  using Vec = Eigen::Matrix<double, N, 1, 0, kMax, 1>;
+  using Mat = Eigen::Matrix<double, N, N, 0, kMax, kMax>;
+  using Points = Eigen::Matrix<double, N, kCols, 0, kMax, 2 * kMax + 1>;
+  template <int M>
+  using OutPoints =
+      Eigen::Matrix<double, M, kCols, M == 1 ? Eigen::RowMajor : Eigen::ColMajor, M, 2 * kMax + 1>;
+  template <int M>
+  using OutVec = Eigen::Matrix<double, M, 1>;
+  template <int M>
+  using OutCov = Eigen::Matrix<double, M, M>;
+  template <int M>
+  using OutCross = Eigen::Matrix<double, M, N, M == 1 ? Eigen::RowMajor : Eigen::ColMajor, M, kMax>;
+};
+
 using Regression5 = Eigen::Matrix<double, Eigen::Dynamic, 5, 0, kMaxMeasurementDim, 5>;
 
-/// A = P_yx P_xx^-1 with the exact input covariance (5).
-OutCross regressionMatrix(const OutCross& Pyx, const SigmaMat& Pxx) {
-  const Eigen::LDLT<SigmaMat> ldlt(Pxx);
-  return ldlt.solve(Pyx.transpose()).transpose();
+/// A = P_yx P_xx^-1 with the exact input covariance (5): one LDLT of P_xx, then one vector solve
+/// per output row (the same arithmetic as a matrix right-hand side, without the blocked solver's
+/// set-up).
+template <class Cross, class Mat>
+Cross regressionMatrix(const Cross& Pyx, const Mat& Pxx) {
+  const Eigen::LDLT<Mat> ldlt(Pxx);
+  Cross A(Pyx.rows(), Pyx.cols());
+  for (int r = 0; r < Pyx.rows(); ++r) A.row(r) = ldlt.solve(Pyx.row(r).transpose()).transpose();
+  return A;
 }
 
 }  // namespace
 
 Regression5 constrainedRegression(const Regression5& Pzx, const Eigen::Matrix<double, 5, 5>& Pxx,
                                   const Eigen::Matrix<double, 5, 3>& U) {
-  // (64) L = [I 0] (I_5 - U (U^T U)^-1 U^T): its rows span the left nullspace of U.
-  const Eigen::Matrix<double, 5, 5> proj =
-      Eigen::Matrix<double, 5, 5>::Identity() -
-      U * (U.transpose() * U).ldlt().solve(U.transpose());
+  // (64) L = [I 0] (I_5 - U (U^T U)^-1 U^T): its rows span the left nullspace of U. The solves
+  // are done a column at a time on fixed-size vectors (the same LDLT arithmetic as a matrix
+  // right-hand side, without the blocked solver).
+  const Eigen::LDLT<Eigen::Matrix3d> utu(U.transpose() * U);
+  Eigen::Matrix<double, 3, 5> UtU_inv_Ut;
+  for (int c = 0; c < 5; ++c) UtU_inv_Ut.col(c) = utu.solve(Eigen::Vector3d(U.row(c).transpose()));
+  const Eigen::Matrix<double, 5, 5> proj = Eigen::Matrix<double, 5, 5>::Identity() - U * UtU_inv_Ut;
   const Eigen::Matrix<double, 2, 5> L = proj.topRows<2>();
   // (63) A_1 = P_zx L^T (L P_xx L^T)^-1 L
-  const Eigen::Matrix2d LPL = L * Pxx * L.transpose();
-  const MeasJacLandmark PzxLt = Pzx * L.transpose();  // m x 2
-  return (LPL.ldlt().solve(PzxLt.transpose())).transpose() * L;
+  const Eigen::LDLT<Eigen::Matrix2d> lpl(L * Pxx * L.transpose());
+  Regression5 A1(Pzx.rows(), 5);
+  for (int r = 0; r < Pzx.rows(); ++r) {
+    const Eigen::Vector2d LPzx = L * Pzx.row(r).transpose();  // row r of P_zx L^T, transposed
+    A1.row(r) = lpl.solve(LPzx).transpose() * L;
+  }
+  return A1;
 }
 
 ConstantSizeUkf::ConstantSizeUkf(RegressionPolicy policy, EstimatorOptions options)
@@ -53,113 +81,208 @@ void ConstantSizeUkf::reset(const core::Recording& recording) {
   N_L_.clear();
 }
 
+template <int NO>
+PropagationLinearization ConstantSizeUkf::propagationTransform(const ControlVec& o,
+                                                               const ControlCov& Q, double dt) {
+  constexpr int N = NO == Eigen::Dynamic ? Eigen::Dynamic : 3 + NO;
+  using T = Sigma<N>;
+  using QMat = typename Sigma<NO>::Mat;
+  const int no = static_cast<int>(o.size()), n = 3 + no;
+  // (29) mean [x_R; o_m], covariance blkdiag(P_RR, Q)
+  typename T::Vec mean(n);
+  mean << state_.robot(), o;
+  const UnscentedWeights w = unscentedWeights(n);
+  // Sigma points (25) from the lower factor of (n + kappa) P_xx. P_xx is block diagonal, so its
+  // factor is blkdiag(chol((n + kappa) P_RR), chol((n + kappa) Q)), exactly what one
+  // factorisation of the whole matrix computes; if either block needs jitter, the whole matrix
+  // is factored with jitter as drawSigmaPoints does.
+  Eigen::Matrix3d LR;
+  QMat LQ(no, no);
+  const bool blockwise =
+      choleskyWithJitter<Eigen::Matrix3d>(w.scale * state_.robotCov(), &LR) == 0 &&
+      choleskyWithJitter<QMat>(w.scale * QMat(Q), &LQ) == 0;
+  typename T::Mat Pxx = T::Mat::Zero(n, n);
+  Pxx.template topLeftCorner<3, 3>() = state_.robotCov();
+  Pxx.bottomRightCorner(no, no) = Q;
+  typename T::Mat L = T::Mat::Zero(n, n);
+  if (blockwise) {
+    L.template topLeftCorner<3, 3>() = LR;
+    L.bottomRightCorner(no, no) = LQ;
+  } else if (choleskyWithJitter<typename T::Mat>(w.scale * Pxx, &L) > 0) {
+    ++counters_.cholesky_jitters;
+  }
+  typename T::Points X(n, 2 * n + 1);
+  X.col(0) = mean;
+  for (int i = 0; i < n; ++i) {
+    X.col(1 + i) = mean + L.col(i);
+    X.col(1 + n + i) = mean - L.col(i);
+  }
+  // Regression points through the process model (10), f = MotionModel::propagate written out
+  // so that what the sigma points share is computed once: the points that perturb only the
+  // control keep the mean heading (one cos/sin), those that perturb only the pose keep the mean
+  // control (one increment). Equal inputs are detected exactly, so the points are unchanged.
+  typename T::template OutPoints<3> Y(3, X.cols());
+  const auto x0 = X.col(0);
+  const models::BodyIncrement inc0 = motion_->increment(ControlVec(x0.tail(no)), dt);
+  const double c0 = std::cos(x0(2)), s0 = std::sin(x0(2));
+  for (int i = 0; i < X.cols(); ++i) {
+    const auto xi = X.col(i);
+    const bool same_control = (xi.tail(no).array() == x0.tail(no).array()).all();
+    const models::BodyIncrement inc =
+        same_control ? inc0 : motion_->increment(ControlVec(xi.tail(no)), dt);
+    const bool same_heading = xi(2) == x0(2);
+    const double c = same_heading ? c0 : std::cos(xi(2)), sn = same_heading ? s0 : std::sin(xi(2));
+    Y(0, i) = xi(0) + c * inc.d.x() - sn * inc.d.y();
+    Y(1, i) = xi(1) + sn * inc.d.x() + c * inc.d.y();
+    Y(2, i) = core::wrapAngle(xi(2) + inc.dphi);
+  }
+  unwrapAngleRows(1u << 2, &Y);
+  typename T::template OutVec<3> y_bar;
+  typename T::template OutCov<3> Pyy;
+  PropagationLinearization lin;
+  if (blockwise) {
+    regressionMoments(X, Y, w, &y_bar, &Pyy);
+    // (31) [Phi_R G_R] = P_yx P_xx^-1. With X_{+-j} = x_bar +- L_j and w_i = 1 / (2 (n + kappa)),
+    // P_yx = w_i D L^T with D_j = Y_{+j} - Y_{-j}, and P_xx = L L^T / (n + kappa), so
+    // P_yx P_xx^-1 = D L^-1 / 2; L being block diagonal, Phi_R = D_R LR^-1 / 2 (G_R is unused).
+    Eigen::Matrix3d D;
+    for (int j = 0; j < 3; ++j) D.col(j) = Y.col(1 + j) - Y.col(1 + n + j);
+    lin.Phi_R = LR.triangularView<Eigen::Lower>().solve<Eigen::OnTheRight>(0.5 * D);
+  } else {
+    typename T::template OutCross<3> Pyx;
+    regressionMoments(X, Y, w, &y_bar, &Pyy, &Pyx);
+    const typename T::template OutCross<3> A = regressionMatrix(Pyx, Pxx);  // (31)
+    lin.Phi_R = A.template leftCols<3>();
+  }
+  lin.x_R = y_bar;  // (14)
+  lin.x_R(2) = core::wrapAngle(lin.x_R(2));
+  lin.P_RR = Pyy;  // (34): = Phi P Phi^T + G Q G^T + P_ee
+  return lin;
+}
+
 PropagationLinearization ConstantSizeUkf::linearizePropagation(const ControlVec& o,
                                                                const ControlCov& Q, double dt,
                                                                const std::vector<int>&) {
-  const int no = static_cast<int>(o.size()), n = 3 + no;
-  // (29) mean [x_R; o_m], covariance blkdiag(P_RR, Q)
-  SigmaVec mean(n);
-  mean << state_.robot(), o;
-  SigmaMat Pxx = SigmaMat::Zero(n, n);
-  Pxx.topLeftCorner<3, 3>() = state_.robotCov();
-  Pxx.bottomRightCorner(no, no) = Q;
-  const UnscentedWeights w = unscentedWeights(n);
-  Points X;
-  if (drawSigmaPoints(mean, Pxx, w, &X) > 0) ++counters_.cholesky_jitters;
-  // Regression points through the process model (10).
-  OutPoints Y(3, X.cols());
-  for (int i = 0; i < X.cols(); ++i)
-    Y.col(i) = motion_->propagate(X.col(i).head<3>(), X.col(i).tail(no), dt);
-  unwrapAngleRows(1u << 2, &Y);
-  OutVec y_bar;
-  OutCov Pyy;
-  OutCross Pyx;
-  regressionMoments(X, Y, w, &y_bar, &Pyy, &Pyx);
-  const OutCross A = regressionMatrix(Pyx, Pxx);  // (31) [Phi_R G_R]
-  PropagationLinearization lin;
-  lin.x_R = y_bar;  // (14)
-  lin.x_R(2) = core::wrapAngle(lin.x_R(2));
-  lin.Phi_R = A.leftCols<3>();
-  lin.P_RR = Pyy;  // (34): = Phi P Phi^T + G Q G^T + P_ee
-  return lin;
+  switch (o.size()) {
+    case 2:
+      return propagationTransform<2>(o, Q, dt);
+    case 3:
+      return propagationTransform<3>(o, Q, dt);
+    default:
+      return propagationTransform<Eigen::Dynamic>(o, Q, dt);
+  }
 }
 
 void ConstantSizeUkf::afterPropagation(const PropagationLinearization& lin) {
   if (nullspace_ready_) Pi_ = lin.Phi_R * Pi_;  // (60), (65): Phi_R,k ... Phi_R,ko N_R
 }
 
-UpdateLinearization ConstantSizeUkf::linearizeUpdate(int slot, const core::Observation& obs) {
+template <int M>
+UpdateLinearization ConstantSizeUkf::updateTransform(int slot, const core::Observation& obs) {
+  using T = Sigma<5>;
   const int li = SlamState::index(slot);
   const auto P = state_.cov();
   // (38) mean [x_R; p_Lj] and its 5 x 5 covariance block
-  SigmaVec mean(5);
+  T::Vec mean;
   mean << state_.robot(), state_.landmark(slot);
-  SigmaMat Pxx(5, 5);
+  T::Mat Pxx;
   Pxx.topLeftCorner<3, 3>() = P.topLeftCorner<3, 3>();
   Pxx.topRightCorner<3, 2>() = P.block<3, 2>(0, li);
   Pxx.bottomLeftCorner<2, 3>() = P.block<2, 3>(li, 0);
   Pxx.bottomRightCorner<2, 2>() = P.block<2, 2>(li, li);
   const UnscentedWeights w = unscentedWeights(5);
-  Points X;
-  if (drawSigmaPoints(mean, Pxx, w, &X) > 0) ++counters_.cholesky_jitters;
-  const int m = measurement_->dim();
-  OutPoints Z(m, X.cols());
-  for (int i = 0; i < X.cols(); ++i)
-    Z.col(i) = measurement_->predict(X.col(i).head<3>(), X.col(i).segment<2>(3));
+  T::Mat L;  // sigma points (25), as drawSigmaPoints draws them
+  const int jitter = choleskyWithJitter<T::Mat>(w.scale * Pxx, &L);
+  if (jitter > 0) ++counters_.cholesky_jitters;
+  T::Points X;
+  X.col(0) = mean;
+  for (int i = 0; i < 5; ++i) {
+    X.col(1 + i) = mean + L.col(i);
+    X.col(6 + i) = mean - L.col(i);
+  }
+  // h = MeasurementModel::predict written out: the points that perturb only the landmark keep
+  // the mean heading, whose rotation is computed once (equal headings are detected exactly).
+  typename T::template OutPoints<M> Z;
+  const Eigen::Matrix2d C0 = core::rotation(X(2, 0));
+  for (int i = 0; i < X.cols(); ++i) {
+    const auto xi = X.col(i);
+    const Eigen::Matrix2d C = xi(2) == X(2, 0) ? C0 : core::rotation(xi(2));
+    const Eigen::Vector2d r = C.transpose() * (xi.segment<2>(3) - xi.head<2>());
+    Z.col(i) = measurement_->fromRelative(r);
+  }
   unsigned angle_rows = 0;
-  for (int r = 0; r < m; ++r)
+  for (int r = 0; r < M; ++r)
     if (measurement_->isAngle(r)) angle_rows |= 1u << r;
   unwrapAngleRows(angle_rows, &Z);
-  OutVec z_bar;
-  OutCov Pzz;
-  OutCross Pzx;
-  regressionMoments(X, Z, w, &z_bar, &Pzz, &Pzx);
-
+  typename T::template OutVec<M> z_bar;
+  typename T::template OutCov<M> Pzz;
+  typename T::template OutCross<M> Pzx, D;
+  const bool constrained =
+      policy_ == RegressionPolicy::kObservabilityConstrained && nullspace_ready_;
+  if (jitter == 0) {
+    // As in the propagation: with D_j = Z_{+j} - Z_{-j}, P_zx = w_i D L^T and
+    // A_1 = P_zx P_xx^-1 = D L^-1 / 2 (39).
+    regressionMoments(X, Z, w, &z_bar, &Pzz);
+    D = Z.template middleCols<5>(1) - Z.template middleCols<5>(6);
+    if (constrained) Pzx = w.wi * D * L.transpose();
+  } else {
+    regressionMoments(X, Z, w, &z_bar, &Pzz, &Pzx);
+  }
   Regression5 A1;
-  if (policy_ == RegressionPolicy::kObservabilityConstrained && nullspace_ready_) {
+  if (constrained) {
     Eigen::Matrix<double, 5, 3> U;  // (65) U = Phi'_{k-1} ... Phi'_ko N_j
     U.topRows<3>() = Pi_;
     U.bottomRows<2>() = N_L_[slot];
-    A1 = constrainedRegression(Regression5(Pzx), Eigen::Matrix<double, 5, 5>(Pxx), U);  // (63)
+    A1 = constrainedRegression(Regression5(Pzx), Pxx, U);  // (63)
+  } else if (jitter == 0) {
+    A1 = L.triangularView<Eigen::Lower>().solve<Eigen::OnTheRight>(0.5 * D);  // (39)
   } else {
     A1 = regressionMatrix(Pzx, Pxx);  // (39)
   }
   UpdateLinearization lin;
   lin.z_hat = z_bar;
-  for (int r = 0; r < m; ++r)
+  for (int r = 0; r < M; ++r)
     if (angle_rows & (1u << r)) lin.z_hat(r) = core::wrapAngle(lin.z_hat(r));
   lin.H_R = A1.leftCols<3>();
   lin.H_L = A1.rightCols<2>();
-  lin.S = Pzz + obs.R;  // (21)
+  lin.S = MeasCov(Pzz) + obs.R;  // (21)
   return lin;
+}
+
+UpdateLinearization ConstantSizeUkf::linearizeUpdate(int slot, const core::Observation& obs) {
+  if (measurement_->dim() == 1) return updateTransform<1>(slot, obs);
+  return updateTransform<2>(slot, obs);
 }
 
 InitializationLinearization ConstantSizeUkf::linearizeInitialization(const core::Observation& obs) {
   if (!measurement_->invertible())
     throw std::logic_error(name() + ": the measurement model cannot initialise a landmark");
-  const int m = measurement_->dim(), n = 3 + m;
+  if (measurement_->dim() != 2)  // an invertible model of the plane measures two numbers
+    throw std::logic_error(name() + ": an initialising measurement must be 2-D");
+  using T = Sigma<5>;
+  constexpr int m = 2;
   // (45) mean [x_R; z], covariance blkdiag(P_RR, R)
-  SigmaVec mean(n);
+  T::Vec mean;
   mean << state_.robot(), obs.z;
-  SigmaMat Pxx = SigmaMat::Zero(n, n);
+  T::Mat Pxx = T::Mat::Zero();
   Pxx.topLeftCorner<3, 3>() = state_.robotCov();
-  Pxx.bottomRightCorner(m, m) = obs.R;
-  const UnscentedWeights w = unscentedWeights(n);
-  Points X;
+  Pxx.bottomRightCorner<m, m>() = obs.R;
+  const UnscentedWeights w = unscentedWeights(5);
+  T::Points X;
   if (drawSigmaPoints(mean, Pxx, w, &X) > 0) ++counters_.cholesky_jitters;
-  OutPoints Y(2, X.cols());
+  T::OutPoints<2> Y;
   for (int i = 0; i < X.cols(); ++i)
-    Y.col(i) = measurement_->inverse(X.col(i).head<3>(), X.col(i).tail(m));  // (42)
-  OutVec y_bar;
-  OutCov Pyy;
-  OutCross Pyx;
+    Y.col(i) = measurement_->inverse(X.col(i).head<3>(), X.col(i).tail<m>());  // (42)
+  T::OutVec<2> y_bar;
+  T::OutCov<2> Pyy;
+  T::OutCross<2> Pyx;
   regressionMoments(X, Y, w, &y_bar, &Pyy, &Pyx);
-  const OutCross A = regressionMatrix(Pyx, Pxx);  // (47) [A_x A_z]
+  const T::OutCross<2> A = regressionMatrix(Pyx, Pxx);  // (47) [A_x A_z]
   InitializationLinearization lin;
   lin.p_L = y_bar;  // (46)
   lin.A_x = A.leftCols<3>();
   lin.P_LL = Pyy;  // (51)
-  const Eigen::Matrix2d A_z = A.rightCols(m);
+  const Eigen::Matrix2d A_z = A.rightCols<m>();
   const Eigen::Matrix2d A_z_inv = A_z.inverse();
   lin.H_R = -A_z_inv * lin.A_x;  // (53)
   lin.H_L = A_z_inv;

@@ -35,8 +35,7 @@ class ConstantSizeUkf final : public LandmarkFilter {
   const Eigen::Matrix<double, 2, 3>& landmarkNullspace(int slot) const { return N_L_[slot]; }
 
  protected:
-  PropagationLinearization linearizePropagation(const ControlVec& o, const ControlCov& Q,
-                                                double dt,
+  PropagationLinearization linearizePropagation(const ControlVec& o, const ControlCov& Q, double dt,
                                                 const std::vector<int>& next_ids) override;
   UpdateLinearization linearizeUpdate(int slot, const core::Observation& obs) override;
   InitializationLinearization linearizeInitialization(const core::Observation& obs) override;
@@ -44,6 +43,13 @@ class ConstantSizeUkf final : public LandmarkFilter {
   void afterInitialization(int slot, const InitializationLinearization& lin) override;
 
  private:
+  /// The transforms, instantiated for the sizes that occur (NO controls, M measurements).
+  template <int NO>
+  PropagationLinearization propagationTransform(const ControlVec& o, const ControlCov& Q,
+                                                double dt);
+  template <int M>
+  UpdateLinearization updateTransform(int slot, const core::Observation& obs);
+
   RegressionPolicy policy_;
   bool nullspace_ready_ = false;
   Eigen::Matrix3d Pi_ = Eigen::Matrix3d::Identity();

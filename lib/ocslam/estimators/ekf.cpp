@@ -98,7 +98,13 @@ PropagationLinearization Ekf::linearizePropagation(const ControlVec& o, const Co
   }
   lin.Phi_R = models::MotionModel::robotJacobian(p_start_, p_end_);
   const ControlJac G = motion_->noiseJacobian(phi_G, o, dt);
-  lin.P_RR = lin.Phi_R * state_.robotCov() * lin.Phi_R.transpose() + G * Q * G.transpose();
+  const Eigen::Matrix3d P_RR = state_.robotCov();
+  if (G.cols() == 3) {  // 3-D odometry: fixed-size products
+    const Eigen::Matrix3d G3 = G, Q3 = Q;
+    lin.P_RR = lin.Phi_R * P_RR * lin.Phi_R.transpose() + G3 * Q3 * G3.transpose();
+  } else {
+    lin.P_RR = lin.Phi_R * P_RR * lin.Phi_R.transpose() + G * Q * G.transpose();
+  }
   return lin;
 }
 

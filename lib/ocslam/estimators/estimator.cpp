@@ -1,12 +1,74 @@
 #include "ocslam/estimators/estimator.h"
 
 #include <Eigen/Cholesky>
-#include <Eigen/LU>
+#include <cmath>
+#include <cstdint>
 #include <stdexcept>
 
 #include "ocslam/eval/chi_square.h"
 
 namespace ocslam::estimators {
+namespace {
+
+// The O(n) loops of the shared filter step, vectorised for AVX2 / AVX-512 where available
+// (see slam_state.cpp: contraction off, so every clone gives the same numbers).
+#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__) && defined(__linux__)
+#define OCSLAM_VEC_KERNEL \
+  __attribute__((target_clones("avx512f", "avx2", "default"), optimize("fp-contract=off")))
+#else
+#define OCSLAM_VEC_KERNEL
+#endif
+
+/// (40) P H^T from the 5 columns of P that H touches: out_r = [c0 c1 c2] h_r + [d0 d1] g_r.
+OCSLAM_VEC_KERNEL void productPHt(const double* __restrict c0, const double* __restrict c1,
+                                  const double* __restrict c2, const double* __restrict d0,
+                                  const double* __restrict d1, int n, const double* h,
+                                  double* __restrict out) {
+  const double h0 = h[0], h1 = h[1], h2 = h[2], g0 = h[3], g1 = h[4];
+  for (int i = 0; i < n; ++i)
+    out[i] = c0[i] * h0 + c1[i] * h1 + c2[i] * h2 + d0[i] * g0 + d1[i] * g1;
+}
+
+/// W = P H^T L^-T and x += P H^T S^-1 nu for a 2-D measurement (L = [[l00, 0], [l10, l11]],
+/// r00 = 1 / l00, r11 = 1 / l11), row by row.
+OCSLAM_VEC_KERNEL void gainRows2(const double* __restrict p0, const double* __restrict p1, int n,
+                                 double r00, double l10, double r11, double nu0, double nu1,
+                                 double* __restrict w0, double* __restrict w1,
+                                 double* __restrict x) {
+  for (int i = 0; i < n; ++i) {
+    const double a = p0[i] * r00;
+    const double b = (p1[i] - l10 * a) * r11;
+    const double kb = b * r11;
+    const double ka = (a - l10 * kb) * r00;
+    w0[i] = a;
+    w1[i] = b;
+    x[i] += ka * nu0 + kb * nu1;
+  }
+}
+
+OCSLAM_VEC_KERNEL void gainRows1(const double* __restrict p0, int n, double r00, double nu0,
+                                 double* __restrict w0, double* __restrict x) {
+  for (int i = 0; i < n; ++i) {
+    const double a = p0[i] * r00;
+    w0[i] = a;
+    x[i] += (a * r00) * nu0;
+  }
+}
+
+/// (32) rows 3..n-1 of the robot's three columns: [c0 c1 c2] <- [c0 c1 c2] F^T.
+OCSLAM_VEC_KERNEL void crossColumns(double* __restrict c0, double* __restrict c1,
+                                    double* __restrict c2, int n, const double* F) {
+  const double f00 = F[0], f10 = F[1], f20 = F[2], f01 = F[3], f11 = F[4], f21 = F[5], f02 = F[6],
+               f12 = F[7], f22 = F[8];  // column-major
+  for (int i = 3; i < n; ++i) {
+    const double a = c0[i], b = c1[i], c = c2[i];
+    c0[i] = f00 * a + f01 * b + f02 * c;
+    c1[i] = f10 * a + f11 * b + f12 * c;
+    c2[i] = f20 * a + f21 * b + f22 * c;
+  }
+}
+
+}  // namespace
 
 void Estimator::reset(const core::Recording& recording) {
   if (!recording.motion || !recording.measurement)
@@ -25,8 +87,7 @@ void Estimator::reset(const core::Recording& recording) {
   jacobian_log_.clear();
   const int cap = 3 + 2 * std::max(reserve, 8);
   PHt_buffer_.resize(cap, kMaxMeasurementDim);
-  K_buffer_.resize(cap, kMaxMeasurementDim);
-  W_buffer_.resize(cap, kMaxMeasurementDim);
+  W_buffer_.resize((cap + 7) / 8 * 8 + 8, kMaxMeasurementDim);
 }
 
 bool Estimator::passesGate(const MeasCov& S, const MeasVec& nu) {
@@ -44,30 +105,45 @@ bool Estimator::passesGate(const MeasCov& S, const MeasVec& nu) {
 bool Estimator::kalmanUpdate(const Eigen::Ref<const Eigen::MatrixXd>& PHt, const MeasCov& S,
                              const MeasVec& nu) {
   const int n = state_.dim(), m = static_cast<int>(nu.size());
-  Eigen::LLT<MeasCov> llt(S);
-  if (llt.info() != Eigen::Success) return false;
-  if (K_buffer_.rows() < n) {
-    K_buffer_.resize(2 * n, kMaxMeasurementDim);
-    W_buffer_.resize(2 * n, kMaxMeasurementDim);
+  if (m < 1 || m > 2) throw std::logic_error("kalmanUpdate: measurement dimension must be 1 or 2");
+  // S = L L^T, L = [[l00, 0], [l10, l11]] (Eigen::LLT's algorithm, written out for m <= 2; a
+  // non-positive pivot means S is not positive definite).
+  const double s00 = S(0, 0);
+  if (s00 <= 0) return false;
+  const double l00 = std::sqrt(s00);
+  double l10 = 0, l11 = 1;
+  if (m == 2) {
+    l10 = S(1, 0) / l00;
+    const double d = S(1, 1) - l10 * l10;
+    if (d <= 0) return false;
+    l11 = std::sqrt(d);
   }
-  // K = P H^T S^-1 (22); x += K nu (23).
-  auto K = K_buffer_.topLeftCorner(n, m);
-  K = llt.solve(PHt.transpose()).transpose();
-  state_.mean().noalias() += K * nu;
+  // W's columns start on 64-byte boundaries too (rows a multiple of 8, an aligning offset).
+  if (W_buffer_.rows() < n + 8) W_buffer_.resize((2 * n + 7) / 8 * 8 + 8, kMaxMeasurementDim);
+  // Row by row (one pass over P H^T): W = P H^T L^-T, K = W L^-1 = P H^T S^-1 (22) (Eigen's
+  // forward and back substitutions, in the same order), x += K nu (23).
+  const Eigen::Index ldp = PHt.outerStride(), ldw = W_buffer_.outerStride();
+  const double* p0 = PHt.data();
+  const double* p1 = p0 + ldp;
+  const auto w_addr = reinterpret_cast<std::uintptr_t>(W_buffer_.data());
+  double* w0 = W_buffer_.data() + ((64 - w_addr % 64) % 64) / sizeof(double);
+  double* w1 = w0 + ldw;
+  double* x = state_.mean().data();
+  const double nu0 = nu(0), nu1 = m == 2 ? nu(1) : 0.0;
+  // Multiplications by the reciprocal pivots instead of divisions (they differ in the last bit).
+  const double r00 = 1.0 / l00, r11 = 1.0 / l11;
+  if (m == 2)
+    gainRows2(p0, p1, n, r00, l10, r11, nu0, nu1, w0, w1, x);
+  else
+    gainRows1(p0, n, r00, nu0, w0, x);
   state_.setRobot(state_.robot());  // wraps the heading
-  // P -= K S K^T = (P H^T L^-T)(P H^T L^-T)^T with S = L L^T (24): a symmetric rank-m update
-  // of the lower triangle, then mirrored, so P stays exactly symmetric.
-  auto W = W_buffer_.topLeftCorner(n, m);
-  W = llt.matrixL().solve(PHt.transpose()).transpose();
-  state_.cov().selfadjointView<Eigen::Lower>().rankUpdate(W, -1.0);
-  state_.mirrorLowerToUpper();
+  // P -= K S K^T = W W^T (24): a symmetric rank-m update of both triangles in one pass; it keeps
+  // P exactly symmetric.
+  symmetricDowndate(state_.cov().data(), state_.cov().outerStride(), n, w0, ldw, m);
   return true;
 }
 
-void LandmarkFilter::reset(const core::Recording& recording) {
-  Estimator::reset(recording);
-  cross_buffer_.resize(3, PHt_buffer_.rows());
-}
+void LandmarkFilter::reset(const core::Recording& recording) { Estimator::reset(recording); }
 
 void LandmarkFilter::propagate(const ControlVec& o, const ControlCov& Q, double dt,
                                const std::vector<int>& next_ids) {
@@ -75,12 +151,19 @@ void LandmarkFilter::propagate(const ControlVec& o, const ControlCov& Q, double 
   const int n = state_.dim();
   auto P = state_.cov();
   if (n > 3) {
-    // (32) P_RL <- Phi_R P_RL, one 3 x (n-3) block product, mirrored into P_LR.
-    if (cross_buffer_.cols() < n) cross_buffer_.resize(3, 2 * n);
-    auto tmp = cross_buffer_.leftCols(n - 3);
-    tmp.noalias() = lin.Phi_R * P.block(0, 3, 3, n - 3);
-    P.block(0, 3, 3, n - 3) = tmp;
-    P.block(3, 0, n - 3, 3) = tmp.transpose();
+    // (32) P_LR <- P_LR Phi_R^T on the robot's three (contiguous) columns, then copied onto
+    // P_RL, so P stays exactly symmetric.
+    const Eigen::Index ld = P.outerStride();
+    double* c0 = P.data();
+    double* c1 = c0 + ld;
+    double* c2 = c1 + ld;
+    crossColumns(c0, c1, c2, n, lin.Phi_R.data());
+    for (int i = 3; i < n; ++i) {
+      double* row = c0 + i * ld;  // P(0..2, i)
+      row[0] = c0[i];
+      row[1] = c1[i];
+      row[2] = c2[i];
+    }
   }
   P.topLeftCorner<3, 3>() = 0.5 * (lin.P_RR + lin.P_RR.transpose());  // (33)
   state_.setRobot(lin.x_R);
@@ -102,8 +185,8 @@ ObservationOutcome LandmarkFilter::observe(const core::Observation& obs) {
   if (slot < 0) {
     // First sight: initialise (42)-(51); the measurement is not also used as an update.
     const InitializationLinearization lin = linearizeInitialization(obs);
-    Eigen::Matrix<double, 2, Eigen::Dynamic> P_Lx = lin.A_x * state_.cov().topRows(3);  // (49)-(50)
-    const int new_slot = state_.addLandmark(obs.landmark_id, lin.p_L, P_Lx, lin.P_LL);
+    // (49)-(50) P_Lx = A_x P_Rx, formed in place.
+    const int new_slot = state_.addLandmarkFromRobot(obs.landmark_id, lin.p_L, lin.A_x, lin.P_LL);
     ++counters_.initializations;
     if (options_.log_jacobians) {
       JacobianRecord rec;
@@ -123,11 +206,22 @@ ObservationOutcome LandmarkFilter::observe(const core::Observation& obs) {
   const int n = state_.dim(), m = static_cast<int>(nu.size());
   const int li = SlamState::index(slot);
   auto P = state_.cov();
-  // P H^T touches only the 5 non-zero columns of H (40).
+  // P H^T touches only the 5 non-zero columns of H (40): one pass over them.
   if (PHt_buffer_.rows() < n) PHt_buffer_.resize(2 * n, kMaxMeasurementDim);
   auto PHt = PHt_buffer_.topLeftCorner(n, m);
-  PHt.noalias() = P.leftCols(3) * lin.H_R.transpose();
-  PHt.noalias() += P.middleCols(li, 2) * lin.H_L.transpose();
+  {
+    const Eigen::Index ld = P.outerStride();
+    const double* c0 = P.data();
+    const double* c1 = c0 + ld;
+    const double* c2 = c1 + ld;
+    const double* d0 = c0 + li * ld;
+    const double* d1 = d0 + ld;
+    for (int r = 0; r < m; ++r) {
+      const double h[5] = {lin.H_R(r, 0), lin.H_R(r, 1), lin.H_R(r, 2), lin.H_L(r, 0),
+                           lin.H_L(r, 1)};
+      productPHt(c0, c1, c2, d0, d1, n, h, PHt.col(r).data());
+    }
+  }
   if (!kalmanUpdate(PHt, lin.S, nu)) return ObservationOutcome::kRejected;
   ++counters_.updates;
   if (options_.log_jacobians) {

@@ -77,8 +77,10 @@ class Estimator {
   const EstimatorOptions& options() const { return options_; }
 
  protected:
-  /// Kalman update (21)-(24) given P H^T (n x m), S and the innovation nu:
-  /// K = P H^T S^-1, x += K nu, P -= K S K^T, then symmetric. Returns false if S is singular.
+  /// Kalman update (21)-(24) given P H^T (n x m, m = 1 or 2), S and the innovation nu:
+  /// K = P H^T S^-1, x += K nu, P -= K S K^T = W W^T with W = P H^T L^-T (S = L L^T), both
+  /// triangles in one pass, exactly symmetric. O(n m) plus the one O(n^2) pass, no allocation.
+  /// Returns false if S is not positive definite.
   bool kalmanUpdate(const Eigen::Ref<const Eigen::MatrixXd>& PHt, const MeasCov& S,
                     const MeasVec& nu);
   /// Squared Mahalanobis distance nu^T S^-1 nu and the gate decision (counts rejections).
@@ -93,9 +95,8 @@ class Estimator {
   int step_ = 0;
   EstimatorCounters counters_;
   std::vector<JacobianRecord> jacobian_log_;
-  Eigen::MatrixXd PHt_buffer_;  ///< reused n x m workspace
-  Eigen::MatrixXd K_buffer_;
-  Eigen::MatrixXd W_buffer_;
+  Eigen::MatrixXd PHt_buffer_;  ///< reused n x m workspace: P H^T
+  Eigen::MatrixXd W_buffer_;    ///< reused n x m workspace: P H^T L^-T
 };
 
 /// Linearisation of one propagation: the new robot mean and covariance and the robot Jacobian
@@ -142,9 +143,6 @@ class LandmarkFilter : public Estimator {
   /// Hooks after the shared step (nullspace bookkeeping of the OC variants).
   virtual void afterPropagation(const PropagationLinearization&) {}
   virtual void afterInitialization(int /*slot*/, const InitializationLinearization&) {}
-
- private:
-  Eigen::Matrix<double, 3, Eigen::Dynamic> cross_buffer_;
 };
 
 }  // namespace ocslam::estimators

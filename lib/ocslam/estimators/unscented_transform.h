@@ -10,6 +10,8 @@
 
 #include <Eigen/Cholesky>
 #include <Eigen/Core>
+#include <cstddef>
+#include <type_traits>
 #include <vector>
 
 #include "ocslam/core/angles.h"
@@ -78,23 +80,57 @@ void unwrapAngleRows(unsigned angle_rows, Points* Y) {
       for (int c = 1; c < Y->cols(); ++c) (*Y)(r, c) = core::unwrapNear((*Y)(r, c), (*Y)(r, 0));
 }
 
+namespace detail {
+
+/// The weighted sums of (6)-(8) as matrix products: with dY = Y - y_bar 1^T, dX = X - x_bar 1^T
+/// and W = diag(w_0, w_i, ...), P_yy = (dY W) dY^T and P_yx = (dY W) dX^T. For the constant-size
+/// filters the operands are a few fixed-size rows; for the full-state UKF they are the n x (2n+1)
+/// products that make it cubic, done by Eigen's blocked GEMM rather than 2n+1 outer products.
+template <class PointsX, class PointsY, class VecY, class MatYY, class MatYX>
+void regressionMomentsImpl(const PointsX& X, const PointsY& Y, const UnscentedWeights& w,
+                           VecY* y_bar, MatYY* Pyy, MatYX* Pyx) {
+  const Eigen::Index r = X.cols();
+  *y_bar = w.w0 * Y.col(0);
+  for (Eigen::Index i = 1; i < r; ++i) *y_bar += w.wi * Y.col(i);
+  using PlainY = typename PointsY::PlainObject;
+  PlainY dY = Y;
+  dY.colwise() -= *y_bar;
+  PlainY dYw = dY;
+  dYw.col(0) *= w.w0;
+  dYw.rightCols(r - 1) *= w.wi;
+  // Bounded (stack) sizes: coefficient-wise products; unbounded: Eigen's GEMM.
+  constexpr bool kSmall = PointsX::MaxColsAtCompileTime != Eigen::Dynamic;
+  if constexpr (kSmall)
+    *Pyy = dYw.lazyProduct(dY.transpose());
+  else
+    Pyy->noalias() = dYw * dY.transpose();
+  if constexpr (!std::is_same_v<MatYX, std::nullptr_t>) {
+    // The sigma points are symmetric about the central point.
+    using PlainX = typename PointsX::PlainObject;
+    PlainX dX = X;
+    dX.colwise() -= X.col(0);
+    if constexpr (kSmall)
+      *Pyx = dYw.lazyProduct(dX.transpose());
+    else
+      Pyx->noalias() = dYw * dX.transpose();
+  }
+}
+
+}  // namespace detail
+
 /// Weighted sample mean, covariance and cross-covariance of regression points Y against sigma
 /// points X (6)-(8).
 template <class PointsX, class PointsY, class VecY, class MatYY, class MatYX>
 void regressionMoments(const PointsX& X, const PointsY& Y, const UnscentedWeights& w, VecY* y_bar,
                        MatYY* Pyy, MatYX* Pyx) {
-  const int r = static_cast<int>(X.cols());
-  *y_bar = w.w0 * Y.col(0);
-  for (int i = 1; i < r; ++i) *y_bar += w.wi * Y.col(i);
-  const auto x_bar = X.col(0);  // the sigma points are symmetric about the central point
-  Pyy->setZero(Y.rows(), Y.rows());
-  Pyx->setZero(Y.rows(), X.rows());
-  for (int i = 0; i < r; ++i) {
-    const double wgt = i == 0 ? w.w0 : w.wi;
-    const auto dy = (Y.col(i) - *y_bar).eval();
-    Pyy->noalias() += wgt * dy * dy.transpose();
-    Pyx->noalias() += wgt * dy * (X.col(i) - x_bar).transpose();
-  }
+  detail::regressionMomentsImpl(X, Y, w, y_bar, Pyy, Pyx);
+}
+
+/// The same without the cross-covariance, for transforms that do not need P_yx.
+template <class PointsX, class PointsY, class VecY, class MatYY>
+void regressionMoments(const PointsX& X, const PointsY& Y, const UnscentedWeights& w, VecY* y_bar,
+                       MatYY* Pyy) {
+  detail::regressionMomentsImpl(X, Y, w, y_bar, Pyy, static_cast<std::nullptr_t*>(nullptr));
 }
 
 }  // namespace ocslam::estimators
