@@ -45,6 +45,33 @@ Cross regressionMatrix(const Cross& Pyx, const Mat& Pxx) {
   return A;
 }
 
+/// y_bar and P_yy of (6)-(7), summed point by point in the order regressionMoments uses.
+template <int M, class PointsY>
+void meanAndCovariance(const PointsY& Y, const UnscentedWeights& w,
+                       Eigen::Matrix<double, M, 1>* y_bar, Eigen::Matrix<double, M, M>* Pyy) {
+  const int r = static_cast<int>(Y.cols());
+  Eigen::Matrix<double, M, 1> mean = w.w0 * Y.col(0);
+  for (int i = 1; i < r; ++i) mean += w.wi * Y.col(i);
+  Eigen::Matrix<double, M, M> P = Eigen::Matrix<double, M, M>::Zero();
+  for (int i = 0; i < r; ++i) {
+    const Eigen::Matrix<double, M, 1> d = Y.col(i) - mean;
+    P.noalias() += ((i == 0 ? w.w0 : w.wi) * d) * d.transpose();
+  }
+  *y_bar = mean;
+  *Pyy = P;
+}
+
+/// X with X L = B, L lower triangular (K x K): back substitution a column at a time.
+template <int K, class MatB>
+MatB solveRightLower(const MatB& B, const Eigen::Matrix<double, K, K>& L) {
+  MatB X = B;
+  for (int c = K - 1; c >= 0; --c) {
+    for (int r = c + 1; r < K; ++r) X.col(c) -= L(r, c) * X.col(r);
+    X.col(c) /= L(c, c);
+  }
+  return X;
+}
+
 }  // namespace
 
 Regression5 constrainedRegression(const Regression5& Pzx, const Eigen::Matrix<double, 5, 5>& Pxx,
@@ -82,25 +109,77 @@ void ConstantSizeUkf::reset(const core::Recording& recording) {
 }
 
 template <int NO>
+PropagationLinearization ConstantSizeUkf::propagationFast(const ControlVec& o, double dt,
+                                                          const UnscentedWeights& w,
+                                                          const Eigen::Matrix3d& LR,
+                                                          const Eigen::Matrix<double, NO, NO>& LQ) {
+  constexpr int N = 3 + NO, R = 2 * N + 1;
+  // The sigma points X_0 = [x_R; o], X_{+-j} = X_0 +- L_j (columns 1 + j and 1 + N + j, as
+  // drawSigmaPoints orders them) through f = MotionModel::propagate written out: the pose points
+  // (j < 3) keep the control, so share one increment; the control points keep the pose, so share
+  // one cos/sin. The points and their images are those of the generic transform.
+  const core::Pose2 xr = state_.robot();
+  const models::BodyIncrement inc0 = motion_->increment(o, dt);
+  const double c0 = std::cos(xr(2)), s0 = std::sin(xr(2));
+  Eigen::Matrix<double, 3, R> Y;
+  auto f = [&](int col, const core::Pose2& x, const models::BodyIncrement& inc, double c,
+               double sn) {
+    Y(0, col) = x(0) + c * inc.d.x() - sn * inc.d.y();
+    Y(1, col) = x(1) + sn * inc.d.x() + c * inc.d.y();
+    Y(2, col) = core::wrapAngle(x(2) + inc.dphi);
+  };
+  f(0, xr, inc0, c0, s0);
+  for (int j = 0; j < 3; ++j)
+    for (int sign = 0; sign < 2; ++sign) {
+      const core::Pose2 x = sign == 0 ? core::Pose2(xr + LR.col(j)) : core::Pose2(xr - LR.col(j));
+      const bool same = x(2) == xr(2);
+      f(1 + j + sign * N, x, inc0, same ? c0 : std::cos(x(2)), same ? s0 : std::sin(x(2)));
+    }
+  for (int j = 0; j < NO; ++j)
+    for (int sign = 0; sign < 2; ++sign) {
+      const ControlVec oj = sign == 0 ? ControlVec(o + LQ.col(j)) : ControlVec(o - LQ.col(j));
+      f(4 + j + sign * N, xr, motion_->increment(oj, dt), c0, s0);
+    }
+  unwrapAngleRows(1u << 2, &Y);
+  Eigen::Vector3d y_bar;
+  Eigen::Matrix3d Pyy;
+  meanAndCovariance<3>(Y, w, &y_bar, &Pyy);
+  // (31) [Phi_R G_R] = P_yx P_xx^-1. With X_{+-j} = X_0 +- L_j and w_i = 1 / (2 (n + kappa)),
+  // P_yx = w_i D L^T with D_j = Y_{+j} - Y_{-j}, and P_xx = L L^T / (n + kappa), so
+  // P_yx P_xx^-1 = D L^-1 / 2; L being block diagonal, Phi_R = D_R LR^-1 / 2 (G_R is unused).
+  Eigen::Matrix3d D;
+  for (int j = 0; j < 3; ++j) D.col(j) = 0.5 * (Y.col(1 + j) - Y.col(1 + N + j));
+  PropagationLinearization lin;
+  lin.Phi_R = solveRightLower<3>(D, LR);
+  lin.x_R = y_bar;  // (14)
+  lin.x_R(2) = core::wrapAngle(lin.x_R(2));
+  lin.P_RR = Pyy;  // (34): = Phi P Phi^T + G Q G^T + P_ee
+  return lin;
+}
+
+template <int NO>
 PropagationLinearization ConstantSizeUkf::propagationTransform(const ControlVec& o,
                                                                const ControlCov& Q, double dt) {
   constexpr int N = NO == Eigen::Dynamic ? Eigen::Dynamic : 3 + NO;
   using T = Sigma<N>;
   using QMat = typename Sigma<NO>::Mat;
   const int no = static_cast<int>(o.size()), n = 3 + no;
-  // (29) mean [x_R; o_m], covariance blkdiag(P_RR, Q)
-  typename T::Vec mean(n);
-  mean << state_.robot(), o;
   const UnscentedWeights w = unscentedWeights(n);
-  // Sigma points (25) from the lower factor of (n + kappa) P_xx. P_xx is block diagonal, so its
-  // factor is blkdiag(chol((n + kappa) P_RR), chol((n + kappa) Q)), exactly what one
-  // factorisation of the whole matrix computes; if either block needs jitter, the whole matrix
-  // is factored with jitter as drawSigmaPoints does.
+  // Sigma points (25) from the lower factor of (n + kappa) P_xx. P_xx = blkdiag(P_RR, Q) (29), so
+  // its factor is blkdiag(chol((n + kappa) P_RR), chol((n + kappa) Q)), what one factorisation
+  // of the whole matrix computes. If either block needs jitter, the whole matrix is factored
+  // with jitter, as drawSigmaPoints does.
   Eigen::Matrix3d LR;
   QMat LQ(no, no);
   const bool blockwise =
       choleskyWithJitter<Eigen::Matrix3d>(w.scale * state_.robotCov(), &LR) == 0 &&
       choleskyWithJitter<QMat>(w.scale * QMat(Q), &LQ) == 0;
+  if constexpr (NO != Eigen::Dynamic) {
+    if (blockwise) return propagationFast<NO>(o, dt, w, LR, LQ);
+  }
+  // (29) mean [x_R; o_m], covariance blkdiag(P_RR, Q)
+  typename T::Vec mean(n);
+  mean << state_.robot(), o;
   typename T::Mat Pxx = T::Mat::Zero(n, n);
   Pxx.template topLeftCorner<3, 3>() = state_.robotCov();
   Pxx.bottomRightCorner(no, no) = Q;
@@ -146,8 +225,8 @@ PropagationLinearization ConstantSizeUkf::propagationTransform(const ControlVec&
     // P_yx = w_i D L^T with D_j = Y_{+j} - Y_{-j}, and P_xx = L L^T / (n + kappa), so
     // P_yx P_xx^-1 = D L^-1 / 2; L being block diagonal, Phi_R = D_R LR^-1 / 2 (G_R is unused).
     Eigen::Matrix3d D;
-    for (int j = 0; j < 3; ++j) D.col(j) = Y.col(1 + j) - Y.col(1 + n + j);
-    lin.Phi_R = LR.triangularView<Eigen::Lower>().solve<Eigen::OnTheRight>(0.5 * D);
+    for (int j = 0; j < 3; ++j) D.col(j) = 0.5 * (Y.col(1 + j) - Y.col(1 + n + j));
+    lin.Phi_R = solveRightLower<3>(D, LR);
   } else {
     typename T::template OutCross<3> Pyx;
     regressionMoments(X, Y, w, &y_bar, &Pyy, &Pyx);
@@ -219,10 +298,10 @@ UpdateLinearization ConstantSizeUkf::updateTransform(int slot, const core::Obser
   typename T::template OutCross<M> Pzx, D;
   const bool constrained =
       policy_ == RegressionPolicy::kObservabilityConstrained && nullspace_ready_;
-  if (jitter == 0) {
+  if (jitter == 0 && !constrained) {
     // As in the propagation: with D_j = Z_{+j} - Z_{-j}, P_zx = w_i D L^T and
     // A_1 = P_zx P_xx^-1 = D L^-1 / 2 (39).
-    regressionMoments(X, Z, w, &z_bar, &Pzz);
+    meanAndCovariance<M>(Z, w, &z_bar, &Pzz);
     D = Z.template middleCols<5>(1) - Z.template middleCols<5>(6);
     if (constrained) Pzx = w.wi * D * L.transpose();
   } else {
@@ -235,7 +314,7 @@ UpdateLinearization ConstantSizeUkf::updateTransform(int slot, const core::Obser
     U.bottomRows<2>() = N_L_[slot];
     A1 = constrainedRegression(Regression5(Pzx), Pxx, U);  // (63)
   } else if (jitter == 0) {
-    A1 = L.triangularView<Eigen::Lower>().solve<Eigen::OnTheRight>(0.5 * D);  // (39)
+    A1 = solveRightLower<5>(typename T::template OutCross<M>(0.5 * D), L);  // (39)
   } else {
     A1 = regressionMatrix(Pzx, Pxx);  // (39)
   }

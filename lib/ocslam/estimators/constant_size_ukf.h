@@ -18,6 +18,8 @@
 
 namespace ocslam::estimators {
 
+struct UnscentedWeights;
+
 enum class RegressionPolicy { kStandard, kObservabilityConstrained };
 
 class ConstantSizeUkf final : public LandmarkFilter {
@@ -47,6 +49,10 @@ class ConstantSizeUkf final : public LandmarkFilter {
   template <int NO>
   PropagationLinearization propagationTransform(const ControlVec& o, const ControlCov& Q,
                                                 double dt);
+  template <int NO>
+  PropagationLinearization propagationFast(const ControlVec& o, double dt,
+                                           const UnscentedWeights& w, const Eigen::Matrix3d& LR,
+                                           const Eigen::Matrix<double, NO, NO>& LQ);
   template <int M>
   UpdateLinearization updateTransform(int slot, const core::Observation& obs);
 
