@@ -55,3 +55,7 @@ write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/ocslamConfigVersion
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/ocslamConfig.cmake
   ${CMAKE_CURRENT_BINARY_DIR}/ocslamConfigVersion.cmake
   DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/ocslam)
+option(OCSLAM_BUILD_FUZZERS "Build the libFuzzer targets (clang)" OFF)
+if(OCSLAM_BUILD_FUZZERS)
+  add_subdirectory(fuzz)
+endif()

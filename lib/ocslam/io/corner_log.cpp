@@ -101,6 +101,18 @@ class CornerLogParser {
     return t;
   }
 
+  /// Field i as a standard deviation: positive, and its square (the variance the filters use
+  /// and invert) a normal double, i.e. about 1.5e-154 <= s <= 1.3e154.
+  double sigmaField(std::size_t i, const char* name) {
+    const double s = in_.positive(i, name);
+    const double var = s * s;
+    if (!(var >= DBL_MIN) || !std::isfinite(var))
+      in_.fail(std::string(name) + " = " + str(in_.token(i)) +
+               " is out of range (expected a standard deviation between 1.5e-154 and 1.3e154, "
+               "whose square is a normal double)");
+    return s;
+  }
+
   int idField(std::size_t i) { return static_cast<int>(in_.integer(i, "id", 0, INT_MAX)); }
 
   // START t x y phi sx sy sphi
@@ -114,8 +126,7 @@ class CornerLogParser {
     start_time_ = timeField(1);
     rec_.start =
         core::Pose2(in_.number(2, "x"), in_.number(3, "y"), core::wrapAngle(in_.number(4, "phi")));
-    const double sx = in_.positive(5, "sx"), sy = in_.positive(6, "sy"),
-                 sphi = in_.positive(7, "sphi");
+    const double sx = sigmaField(5, "sx"), sy = sigmaField(6, "sy"), sphi = sigmaField(7, "sphi");
     rec_.start_cov = Eigen::Vector3d(sx * sx, sy * sy, sphi * sphi).asDiagonal();
     start_line_ = in_.lineNumber();
   }
@@ -133,11 +144,14 @@ class CornerLogParser {
     if (!rec_.steps.empty() && !(t > rec_.steps.back().t))
       in_.fail("ODOM time " + str(in_.token(1)) +
                " repeats the previous ODOM time (expected a strictly increasing ODOM time)");
+    if (!rec_.steps.empty() && !std::isfinite(t - rec_.steps.back().t))
+      in_.fail("ODOM time " + str(in_.token(1)) + " is too far from the previous ODOM time " +
+               numberText(rec_.steps.back().t) + " (expected a finite time step)");
     core::Step step;
     step.t = t;
     step.control.resize(2);
     step.control << in_.number(2, "v"), in_.number(3, "w");
-    const double sv = in_.positive(4, "sv"), sw = in_.positive(5, "sw");
+    const double sv = sigmaField(4, "sv"), sw = sigmaField(5, "sw");
     step.Q = Eigen::Vector2d(sv * sv, sw * sw).asDiagonal();
     rec_.steps.push_back(std::move(step));
     odom_lines_.push_back(in_.lineNumber());
@@ -158,7 +172,7 @@ class CornerLogParser {
     obs.landmark_id = idField(2);
     const double range = in_.positive(3, "range");
     const double bearing = core::wrapAngle(in_.number(4, "bearing"));
-    const double sr = in_.positive(5, "sr"), sb = in_.positive(6, "sb");
+    const double sr = sigmaField(5, "sr"), sb = sigmaField(6, "sb");
     obs.z.resize(2);
     obs.z << range, bearing;
     obs.R = Eigen::Vector2d(sr * sr, sb * sb).asDiagonal();
@@ -176,7 +190,7 @@ class CornerLogParser {
                std::to_string(it->second) + "; expected each id once)");
     core::KnownLandmark known;
     known.p = Eigen::Vector2d(in_.number(2, "x"), in_.number(3, "y"));
-    known.sigma = in_.positive(4, "s");
+    known.sigma = sigmaField(4, "s");
     rec_.known[id] = known;
   }
 
@@ -254,8 +268,8 @@ std::vector<double> diagonalSigmas(const Matrix& cov, int n, const std::string& 
   for (int i = 0; i < n; ++i) {
     for (int j = 0; j < n; ++j)
       if (i != j && cov(i, j) != 0.0) notWritable(what + " must be diagonal");
-    if (!(cov(i, i) > 0.0) || !std::isfinite(cov(i, i)))
-      notWritable(what + " must have a positive diagonal");
+    if (!(cov(i, i) >= DBL_MIN) || !std::isfinite(cov(i, i)))  // the loader's sigma range
+      notWritable(what + " must have a positive, finite, normal diagonal");
     sigmas.push_back(std::sqrt(cov(i, i)));  // sqrt(fl(s*s)) == s: reloads bit-identically
   }
   return sigmas;

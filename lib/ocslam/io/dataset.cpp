@@ -40,7 +40,10 @@ DatasetFormat detectDatasetFormat(const std::string& path) {
                      "vp_laser_trees.txt for Victoria Park raw); give --format");
   }
   LineReader reader(path);
-  if (!reader.next()) throw InputError(path, 0, "empty file (no records)");
+  if (!reader.next())
+    throw InputError(path, reader.lineNumber() + 1,
+                     "no records (expected 'FORMAT corner-log 1', ODOMETRY or LANDMARK as the "
+                     "first record; give --format for other inputs)");
   const std::string first(reader.token(0));
   if (first == "FORMAT") return DatasetFormat::kCornerLog;
   if (first == "ODOMETRY" || first == "LANDMARK") return DatasetFormat::kVictoriaIsam;

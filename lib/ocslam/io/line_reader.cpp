@@ -3,26 +3,53 @@
 #include <cerrno>
 #include <charconv>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
+#include <filesystem>
 
 namespace ocslam::io {
 
 LineReader::LineReader(const std::string& path, char comment, std::size_t max_line_bytes)
-    : path_(path), in_(path, std::ios::binary), comment_(comment), max_line_bytes_(max_line_bytes) {
+    : path_(path), comment_(comment), max_line_bytes_(max_line_bytes) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec))
+    throw InputError(path, 0, "is a directory (expected a file)");
+  in_.open(path, std::ios::binary);
   if (!in_) throw InputError(path, 0, "cannot open the file for reading");
+}
+
+bool LineReader::readLine() {
+  // Reads in chunks and stops as soon as the line exceeds the limit, so a hostile file with a
+  // line of gigabytes costs max_line_bytes_ of memory, not the line.
+  line_.clear();
+  bool got = false;
+  char buf[4096];
+  while (true) {
+    in_.get(buf, sizeof buf, '\n');
+    const std::streamsize n = in_.gcount();
+    if (n > 0) {
+      got = true;
+      line_.append(buf, static_cast<std::size_t>(n));
+      if (line_.size() > max_line_bytes_) return true;  // next() rejects it
+    }
+    if (in_.bad()) throw InputError(path_, line_no_ + 1, "read error");
+    if (in_.eof()) return got;
+    if (in_.fail()) in_.clear();  // nothing extracted: the next character is the newline
+    if (in_.peek() == '\n') {
+      in_.ignore();
+      return true;
+    }
+  }
 }
 
 bool LineReader::next() {
   while (true) {
     tokens_.clear();
-    line_.clear();
-    if (!std::getline(in_, line_)) {
-      if (in_.bad()) throw InputError(path_, line_no_ + 1, "read error");
-      return false;
-    }
+    if (!readLine()) return false;
     ++line_no_;
     if (line_.size() > max_line_bytes_)
-      fail("line is longer than " + std::to_string(max_line_bytes_) + " bytes");
+      fail("line is longer than " + std::to_string(max_line_bytes_) +
+           " bytes (expected one record per line; is this a text file of this format?)");
     if (!line_.empty() && line_.back() == '\r') line_.pop_back();
     std::size_t end = line_.size();
     if (comment_ != '\0') {
@@ -36,12 +63,12 @@ bool LineReader::next() {
         ++i;
         continue;
       }
-      if (ch < 0x20 || ch >= 0x7f) fail("unexpected non-text byte (expected printable ASCII)");
+      if (ch < 0x20 || ch >= 0x7f) failByte(i);
       std::size_t j = i;
       while (j < end && line_[j] != ' ' && line_[j] != '\t' && line_[j] != '\v' &&
              line_[j] != '\f') {
         const unsigned char cj = static_cast<unsigned char>(line_[j]);
-        if (cj < 0x20 || cj >= 0x7f) fail("unexpected non-text byte (expected printable ASCII)");
+        if (cj < 0x20 || cj >= 0x7f) failByte(j);
         ++j;
       }
       tokens_.emplace_back(line_.data() + i, j - i);
@@ -52,6 +79,17 @@ bool LineReader::next() {
 }
 
 void LineReader::fail(const std::string& what) const { throw InputError(path_, line_no_, what); }
+
+void LineReader::failByte(std::size_t column) const {
+  const unsigned char c = static_cast<unsigned char>(line_[column]);
+  if (c == '\r')
+    fail("carriage return inside a line, column " + std::to_string(column + 1) +
+         " (expected LF or CRLF line ends)");
+  char hex[8];
+  std::snprintf(hex, sizeof hex, "0x%02x", static_cast<unsigned>(c));
+  fail(std::string("unexpected byte ") + hex + " in column " + std::to_string(column + 1) +
+       " (expected printable ASCII text; non-ASCII is allowed only in comments)");
+}
 
 void LineReader::expectFields(std::size_t n, const std::string& what) const {
   if (tokens_.size() != n)

@@ -16,7 +16,7 @@ namespace ocslam::io {
 
 class LineReader {
  public:
-  /// Opens `path`; throws InputError(path, 0, ...) if it cannot be read.
+  /// Opens `path`; throws InputError(path, 0, ...) if it cannot be read or is a directory.
   /// `comment` is the comment character ('\0' for none).
   explicit LineReader(const std::string& path, char comment = '#',
                       std::size_t max_line_bytes = 1 << 20);
@@ -48,6 +48,11 @@ class LineReader {
   [[noreturn]] void fail(const std::string& what) const;
 
  private:
+  /// Reads the next raw line into line_ (at most max_line_bytes_ + a chunk); false at the end.
+  bool readLine();
+  /// Throws for the byte at `column` of the current line, which is not printable ASCII.
+  [[noreturn]] void failByte(std::size_t column) const;
+
   std::string path_;
   std::ifstream in_;
   char comment_;

@@ -1,5 +1,7 @@
 #include "ocslam/io/mrclam.h"
 
+#include <algorithm>
+#include <cfloat>
 #include <climits>
 #include <cmath>
 #include <filesystem>
@@ -33,6 +35,7 @@ struct Sighting {
 struct ViconRow {
   double t = 0.0;
   core::Pose2 pose = core::Pose2::Zero();
+  int line = 0;
 };
 
 /// Line to blame when a file ends without a data row: the line after the last one read.
@@ -151,6 +154,7 @@ std::vector<ViconRow> readVicon(const std::string& path) {
     ViconRow row;
     row.t = in.number(0, "time");
     row.pose << in.number(1, "x"), in.number(2, "y"), in.number(3, "theta");
+    row.line = in.lineNumber();
     checkTimeOrder(in, row.t, rows.empty() ? 0.0 : rows.back().t, rows.empty());
     rows.push_back(row);
   }
@@ -164,13 +168,17 @@ class ViconInterpolator {
   explicit ViconInterpolator(const std::vector<ViconRow>& rows) : rows_(rows) {}
 
   /// Pose at time t; times outside the track are held at its end samples (`clamped` is set).
-  core::Pose2 at(double t, bool* clamped) {
+  /// `line` is set to the row the pose comes from (the later row of an interpolation).
+  core::Pose2 at(double t, bool* clamped, int* line) {
+    *line = rows_.front().line;
     *clamped = t < rows_.front().t || t > rows_.back().t;
     if (t <= rows_.front().t) return rows_.front().pose;
+    *line = rows_.back().line;
     if (t >= rows_.back().t) return rows_.back().pose;
     while (cursor_ + 1 < rows_.size() && rows_[cursor_ + 1].t < t) ++cursor_;
     const ViconRow& a = rows_[cursor_];
     const ViconRow& b = rows_[cursor_ + 1];
+    *line = b.line;
     const double s = b.t > a.t ? (t - a.t) / (b.t - a.t) : 1.0;
     core::Pose2 p;
     p.head<2>() = a.pose.head<2>() + s * (b.pose.head<2>() - a.pose.head<2>());
@@ -198,8 +206,9 @@ void checkOptions(const std::string& dir, const MrclamOptions& o) {
 /// Appends steps in time order, splitting long intervals and honouring max_poses.
 class StepSequence {
  public:
-  StepSequence(std::vector<core::Step>* steps, const MrclamOptions& options, MrclamReport* report)
-      : steps_(steps), options_(options), report_(report) {}
+  StepSequence(std::vector<core::Step>* steps, const MrclamOptions& options, MrclamReport* report,
+               std::string odometry_path)
+      : steps_(steps), options_(options), report_(report), path_(std::move(odometry_path)) {}
 
   bool full() const {
     return options_.max_poses > 0 && static_cast<int>(steps_->size()) >= options_.max_poses;
@@ -210,7 +219,15 @@ class StepSequence {
     if (!steps_->empty() && options_.max_pose_gap > 0.0) {
       const core::Step previous = steps_->back();
       const double gap = t - previous.t;
-      const int pieces = static_cast<int>(std::ceil(gap / options_.max_pose_gap - 1e-9));
+      const double needed = std::ceil(gap / options_.max_pose_gap - 1e-9);
+      if (!(needed <= kMaxPiecesPerGap))  // also a gap that overflows to infinity
+        throw InputError(
+            path_, 0,
+            "the poses at t = " + std::to_string(previous.t) + " and " + std::to_string(t) +
+                " are too far apart for max_pose_gap = " + std::to_string(options_.max_pose_gap) +
+                " (expected at most " + std::to_string(static_cast<long>(kMaxPiecesPerGap)) +
+                " sub-steps per interval)");
+      const int pieces = static_cast<int>(needed);
       for (int k = 1; k < pieces; ++k) {
         if (full()) return false;
         core::Step split;
@@ -229,9 +246,11 @@ class StepSequence {
   }
 
  private:
+  static constexpr double kMaxPiecesPerGap = 1e6;
   std::vector<core::Step>* steps_;
   const MrclamOptions& options_;
   MrclamReport* report_;
+  std::string path_;
 };
 
 }  // namespace
@@ -249,8 +268,8 @@ core::Recording loadMrclam(const std::string& dir, const MrclamOptions& options,
 
   const std::map<int, int> subject_of = readBarcodes(dir + "/Barcodes.dat");
   rec.truth_landmarks = readLandmarkTruth(dir + "/Landmark_Groundtruth.dat");
-  const std::vector<OdometryRow> odometry =
-      readOdometry(dir + "/" + robot + "_Odometry.dat", &report);
+  const std::string odometry_path = dir + "/" + robot + "_Odometry.dat";
+  const std::vector<OdometryRow> odometry = readOdometry(odometry_path, &report);
   const std::vector<Sighting> sightings =
       readSightings(dir + "/" + robot + "_Measurement.dat", subject_of, &report);
 
@@ -265,7 +284,7 @@ core::Recording loadMrclam(const std::string& dir, const MrclamOptions& options,
   MeasCov R(2, 2);
   R << options.sigma_range * options.sigma_range, 0, 0,
       options.sigma_bearing * options.sigma_bearing;
-  StepSequence sequence(&rec.steps, options, &report);
+  StepSequence sequence(&rec.steps, options, &report, odometry_path);
   ControlVec held(2);
   std::size_t i = 0;
   while (true) {
@@ -306,6 +325,15 @@ core::Recording loadMrclam(const std::string& dir, const MrclamOptions& options,
     rec.steps[k].Q = ControlCov::Zero(2, 2);
     rec.steps[k].Q(0, 0) = options.velocity_noise_density / dt;
     rec.steps[k].Q(1, 1) = options.turn_rate_noise_density / dt;
+    // Hostile times (1e-308 apart, or 1e308 apart) would give an infinite or zero noise.
+    const double lo = std::min(rec.steps[k].Q(0, 0), rec.steps[k].Q(1, 1)),
+                 hi = std::max(rec.steps[k].Q(0, 0), rec.steps[k].Q(1, 1));
+    if (!std::isfinite(dt) || !(lo >= DBL_MIN) || !std::isfinite(hi))
+      throw InputError(odometry_path, 0,
+                       "the poses at t = " + std::to_string(rec.steps[k].t) + " are " +
+                           std::to_string(dt) +
+                           " s from the next: the odometry noise q/dt is out of range (expected "
+                           "pose times a representable, non-vanishing interval apart)");
   }
   report.landmark_sightings = static_cast<int>(rec.measurementCount());
 
@@ -318,7 +346,12 @@ core::Recording loadMrclam(const std::string& dir, const MrclamOptions& options,
     rec.truth.reserve(rec.steps.size());
     for (const core::Step& step : rec.steps) {
       bool clamped = false;
-      rec.truth.push_back(track.at(step.t, &clamped));
+      int line = 0;
+      rec.truth.push_back(track.at(step.t, &clamped, &line));
+      if (!rec.truth.back().allFinite())  // interpolating between huge coordinates overflows
+        throw InputError(truth_path, line,
+                         "interpolating the ground truth at t = " + std::to_string(step.t) +
+                             " overflows (expected coordinates of a plausible size)");
       if (clamped) ++report.truth_steps_clamped;
     }
     rec.start = rec.truth.front();  // the Vicon pose at the first odometry time

@@ -2,7 +2,9 @@
 
 #include <Eigen/Cholesky>
 #include <Eigen/Core>
+#include <cfloat>
 #include <climits>
+#include <cstdio>
 #include <memory>
 #include <set>
 #include <unordered_map>
@@ -57,6 +59,15 @@ Eigen::Matrix<double, N, N> readNoise(const LineReader& in, std::size_t first, N
   if (llt.info() != Eigen::Success || !cov.allFinite())
     in.fail(std::string(record) + " noise (" + noiseFormatName(format) +
             ") is not positive definite");
+  // The filters invert these variances: a subnormal one (from a huge square-root information
+  // entry) would give an infinite information.
+  for (int r = 0; r < N; ++r)
+    if (!(cov(r, r) >= DBL_MIN)) {
+      char var[32];
+      std::snprintf(var, sizeof var, "%.3g", cov(r, r));
+      in.fail(std::string(record) + " noise (" + noiseFormatName(format) +
+              ") gives a variance of " + var + " (expected variances of at least 2.2e-308)");
+    }
   return cov;
 }
 

@@ -193,6 +193,18 @@ core::Recording toRecording(const VictoriaRawData& data, const VictoriaRawOption
     step.Q = ControlCov::Zero(2, 2);
     step.Q(0, 0) = options.sigma_speed * options.sigma_speed * scale;
     step.Q(1, 1) = options.sigma_steering * options.sigma_steering * scale;
+    // Hostile inputs (scan times 1e-308 or 1e308 apart, speeds near 1e308) would otherwise give
+    // an infinite control or a zero or infinite noise.
+    if (!std::isfinite(dt) || !step.control.allFinite())
+      throw InputError(data.dir + "/vp_laser_trees.txt", scan.line,
+                       "the odometry averaged from this scan to the next is not finite (expected "
+                       "scan times and odometry values of a plausible size)");
+    if (!(std::min(step.Q(0, 0), step.Q(1, 1)) >= std::numeric_limits<double>::min()) ||
+        !step.Q.allFinite())
+      throw InputError(data.dir + "/vp_laser_trees.txt", scan.line,
+                       "the interval of " + std::to_string(dt) +
+                           " s to the next scan gives a control noise out of range (expected "
+                           "scans a plausible interval apart)");
 
     for (const VictoriaTreeDetection& d : scan.detections) {
       if (!(d.range > options.min_range && d.range < options.max_range)) continue;
