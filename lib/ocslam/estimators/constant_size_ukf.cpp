@@ -106,6 +106,7 @@ void ConstantSizeUkf::reset(const core::Recording& recording) {
   nullspace_ready_ = false;
   Pi_.setIdentity();
   N_L_.clear();
+  N_L_.reserve(state_.ids().capacity());
 }
 
 template <int NO>

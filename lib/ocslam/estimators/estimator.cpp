@@ -1,6 +1,7 @@
 #include "ocslam/estimators/estimator.h"
 
 #include <Eigen/Cholesky>
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <stdexcept>
@@ -68,6 +69,15 @@ OCSLAM_VEC_KERNEL void crossColumns(double* __restrict c0, double* __restrict c1
   }
 }
 
+/// Recording::landmarkCount() (the distinct ids) with one sort instead of a node-based set.
+int distinctLandmarkIds(const core::Recording& recording) {
+  std::vector<int> ids;
+  for (const core::Step& s : recording.steps)
+    for (const core::Observation& o : s.observations) ids.push_back(o.landmark_id);
+  std::sort(ids.begin(), ids.end());
+  return static_cast<int>(std::unique(ids.begin(), ids.end()) - ids.begin());
+}
+
 }  // namespace
 
 void Estimator::reset(const core::Recording& recording) {
@@ -80,7 +90,7 @@ void Estimator::reset(const core::Recording& recording) {
   if (needsTruth() && !truth_poses_)
     throw std::invalid_argument(name() + " needs a recording with TRUTH lines");
   int reserve = options_.reserve_landmarks;
-  if (reserve <= 0) reserve = static_cast<int>(recording.landmarkCount());
+  if (reserve <= 0) reserve = distinctLandmarkIds(recording);
   state_ = SlamState(recording.start, recording.start_cov, reserve);
   step_ = 0;
   counters_ = EstimatorCounters{};

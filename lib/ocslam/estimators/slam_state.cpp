@@ -63,6 +63,7 @@ SlamState::SlamState(const core::Pose2& x0, const Eigen::Matrix3d& P0, int reser
 }
 
 SlamState::SlamState(const SlamState& other) : slot_(other.slot_), ids_(other.ids_) {
+  slot_.reserve(other.slot_.capacity());
   ids_.reserve(other.ids_.capacity());
   reserve(other.cap_);  // a buffer of its own, aligned afresh
   n_ = other.n_;
@@ -119,7 +120,7 @@ void SlamState::setRobot(const core::Pose2& x) {
 int SlamState::addLandmark(int id, const Eigen::Vector2d& p,
                            const Eigen::Ref<const Eigen::MatrixXd>& P_Lx,
                            const Eigen::Matrix2d& P_LL) {
-  if (slot_.count(id)) throw std::logic_error("landmark already in the state");
+  if (slotOf(id) >= 0) throw std::logic_error("landmark already in the state");
   if (P_Lx.rows() != 2 || P_Lx.cols() != n_) throw std::logic_error("P_Lx must be 2 x n");
   reserve(n_ + 2);
   const int slot = landmarkCount();
@@ -128,7 +129,8 @@ int SlamState::addLandmark(int id, const Eigen::Vector2d& p,
   P_.block(off_, n_, n_, 2) = P_Lx.transpose();
   P_.block<2, 2>(off_ + n_, n_) = 0.5 * (P_LL + P_LL.transpose());
   n_ += 2;
-  slot_.emplace(id, slot);
+  slot_.insert(std::lower_bound(slot_.begin(), slot_.end(), std::pair<int, int>(id, INT_MIN)),
+               {id, slot});
   ids_.push_back(id);
   return slot;
 }
@@ -136,7 +138,7 @@ int SlamState::addLandmark(int id, const Eigen::Vector2d& p,
 int SlamState::addLandmarkFromRobot(int id, const Eigen::Vector2d& p,
                                     const Eigen::Matrix<double, 2, 3>& A_x,
                                     const Eigen::Matrix2d& P_LL) {
-  if (slot_.count(id)) throw std::logic_error("landmark already in the state");
+  if (slotOf(id) >= 0) throw std::logic_error("landmark already in the state");
   reserve(n_ + 2);
   const int slot = landmarkCount();
   const int n = n_;
@@ -162,7 +164,8 @@ int SlamState::addLandmarkFromRobot(int id, const Eigen::Vector2d& p,
   }
   P_.block<2, 2>(off_ + n, n) = 0.5 * (P_LL + P_LL.transpose());
   n_ += 2;
-  slot_.emplace(id, slot);
+  slot_.insert(std::lower_bound(slot_.begin(), slot_.end(), std::pair<int, int>(id, INT_MIN)),
+               {id, slot});
   ids_.push_back(id);
   return slot;
 }

@@ -8,7 +8,9 @@
 // that puts every column on a 64-byte boundary, so the O(n^2) update streams aligned vectors.
 
 #include <Eigen/Core>
-#include <unordered_map>
+#include <algorithm>
+#include <climits>
+#include <utility>
 #include <vector>
 
 #include "ocslam/core/pose2.h"
@@ -30,8 +32,8 @@ class SlamState {
 
   /// Slot of landmark `id`, or -1 if it is not in the state.
   int slotOf(int id) const {
-    const auto it = slot_.find(id);
-    return it == slot_.end() ? -1 : it->second;
+    const auto it = std::lower_bound(slot_.begin(), slot_.end(), std::pair<int, int>(id, INT_MIN));
+    return it != slot_.end() && it->first == id ? it->second : -1;
   }
   int idAt(int slot) const { return ids_[slot]; }
   const std::vector<int>& ids() const { return ids_; }
@@ -77,7 +79,9 @@ class SlamState {
   int n_ = 0;
   int cap_ = 0;
   int off_ = 0;
-  std::unordered_map<int, int> slot_;
+  /// (id, slot) sorted by id: a binary search per lookup, and no allocation per landmark
+  /// within the reserved capacity (a hash map allocates a node for each).
+  std::vector<std::pair<int, int>> slot_;
   std::vector<int> ids_;
 };
 
