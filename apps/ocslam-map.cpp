@@ -8,6 +8,7 @@
 #include <boost/program_options.hpp>
 #include <cstdio>
 #include <iostream>
+#include <sstream>
 #include <string>
 
 #include "ocslam/app/app_main.h"
@@ -24,7 +25,7 @@ using namespace ocslam;
 
 int main(int argc, char** argv) {
   return app::runMain("ocslam-map", [&]() -> int {
-    std::string input, format_name, noise_name, out, solver_name, init, robust;
+    std::string input, format_name, noise_name, out, solver_name, init, init_fallback, robust;
     int robot = 1, max_poses = -1;
     batch::MapOptions opt;
     po::options_description desc(
@@ -47,6 +48,9 @@ int main(int argc, char** argv) {
         "sparse-normal-cholesky | sparse-schur (landmarks eliminated first)")(
         "init", po::value(&init)->default_value("oc-ekf"),
         "initial guess: dead-reckoning or an estimator name (oc-ekf, std-ekf, fej-ekf, ...)")(
+        "init-fallback", po::value(&init_fallback)->default_value("oc-ukf,dead-reckoning"),
+        "guesses tried in order when the --init filter's run fails its health checks or is "
+        "not finite (comma list; none: fail instead)")(
         "robust-loss", po::value(&robust)->default_value("none"),
         "none | huber (on the measurement factors)")(
         "robust-scale", po::value(&opt.robust_scale)->default_value(1.0),
@@ -85,6 +89,18 @@ int main(int argc, char** argv) {
         throw app::UsageError("unknown --init '" + init + "'");
       opt.init_estimator = init;
     }
+    opt.init_fallbacks.clear();
+    if (init_fallback != "none") {
+      std::string list = init_fallback;
+      std::replace(list.begin(), list.end(), ',', ' ');
+      std::istringstream names_in(list);
+      for (std::string name; names_in >> name;) {
+        const auto& names = estimators::estimatorNames();
+        if (name != "dead-reckoning" && std::find(names.begin(), names.end(), name) == names.end())
+          throw app::UsageError("unknown --init-fallback '" + name + "'");
+        opt.init_fallbacks.push_back(name);
+      }
+    }
     // Format detection and loading are io::dataset's (the one place that guesses formats).
     const io::DatasetFormat format = vm.count("format") ? io::datasetFormatFromName(format_name)
                                                         : io::detectDatasetFormat(input);
@@ -110,8 +126,16 @@ int main(int argc, char** argv) {
                     it.stage, it.iteration, it.cost, it.cost_change, it.gradient_max_norm,
                     it.cumulative_time_s);
     };
-    const batch::MapResult result = batch::solveMap(rec, opt);
+    batch::MapResult result;
+    try {
+      result = batch::solveMap(rec, opt);
+    } catch (const batch::InitialGuessError& e) {
+      spdlog::error("{}; nothing written", e.what());
+      return app::kExitFailure;
+    }
     const batch::MapSummary& s = result.summary;
+    for (const std::string& r : s.init_rejected)
+      spdlog::warn("initial guess rejected, {}; fell back", r);
 
     std::cout << s.brief_report << "\n";
     std::printf("input             %s (%s)\n", input.c_str(), io::datasetFormatName(format));
@@ -121,6 +145,8 @@ int main(int argc, char** argv) {
     std::printf("gauge             %s\n",
                 s.first_pose_fixed ? "first pose held constant" : "START prior");
     std::printf("solver            %s, init %s\n", s.solver.c_str(), s.init.c_str());
+    for (const std::string& r : s.init_rejected)
+      std::printf("  init rejected   %s\n", r.c_str());
     std::printf("iterations        %d\n", s.iterations);
     if (s.stages.size() > 1)
       for (std::size_t i = 0; i < s.stages.size(); ++i)

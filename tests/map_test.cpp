@@ -8,6 +8,7 @@
 #include <Eigen/LU>
 #include <cmath>
 #include <filesystem>
+#include <limits>
 #include <random>
 #include <string>
 #include <vector>
@@ -195,6 +196,38 @@ TEST(MapProblem, RejectsWhatItCannotSolve) {
   o.init_estimator = "no-such-filter";
   EXPECT_THROW(batch::solveMap(noiseFreeRecording({Motion::kUnicycle, false, "x"}, 5), o),
                std::invalid_argument);
+}
+
+TEST(MapProblem, UnusableFilterGuessFallsBackOrFails) {
+  // A control covariance of 1e250 at one step overflows the filters' covariance (the MAP's
+  // odometry factor there just carries no information), so both filter guesses fail their
+  // health check and dead reckoning is solved from.
+  core::Recording rec = noiseFreeRecording({Motion::kUnicycle, false, "overflow"}, 30);
+  rec.steps[5].Q *= 1e250;
+  const batch::MapInitialGuess ekf = batch::filterInitialGuess(rec, "oc-ekf");
+  EXPECT_NE(ekf.problem.find("health check at step"), std::string::npos) << ekf.problem;
+  EXPECT_EQ(batch::initialGuessProblem(ekf), ekf.problem);
+
+  const batch::MapResult r = batch::solveMap(rec, batch::MapOptions{});
+  EXPECT_EQ(r.summary.init, "dead-reckoning");
+  ASSERT_EQ(r.summary.init_rejected.size(), 2u);
+  EXPECT_EQ(r.summary.init_rejected[0].rfind("oc-ekf: ", 0), 0u) << r.summary.init_rejected[0];
+  EXPECT_EQ(r.summary.init_rejected[1].rfind("oc-ukf: ", 0), 0u) << r.summary.init_rejected[1];
+  ASSERT_TRUE(r.summary.usable);
+  for (std::size_t k = 0; k < r.poses.size(); ++k)
+    EXPECT_LT((r.poses[k].x.head<2>() - rec.truth[k].head<2>()).norm(), 1e-6) << k;
+
+  batch::MapOptions no_fallback;
+  no_fallback.init_fallbacks.clear();
+  EXPECT_THROW(batch::solveMap(rec, no_fallback), batch::InitialGuessError);
+  no_fallback.init_fallbacks = {"no-such-guess"};
+  EXPECT_THROW(batch::solveMap(rec, no_fallback), std::invalid_argument);
+
+  // A guess with a non-finite value is refused by the solve itself.
+  batch::MapInitialGuess g = batch::deadReckoningGuess(rec);
+  g.poses[7](2) = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_EQ(batch::initialGuessProblem(g), "pose 7 is not finite");
+  EXPECT_THROW(batch::solveMap(rec, g, {}), std::invalid_argument);
 }
 
 TEST(MapProblem, SolverNames) {

@@ -4,6 +4,7 @@
 
 #include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <limits>
@@ -13,6 +14,7 @@
 
 #include "ocslam/core/angles.h"
 #include "ocslam/estimators/estimator_factory.h"
+#include "ocslam/estimators/state_health.h"
 #include "ocslam/models/range_bearing_model.h"
 #include "ocslam/replay/replay_engine.h"
 
@@ -249,6 +251,13 @@ void validate(const core::Recording& rec, const MapOptions& o) {
   if (!(o.lateral_sigma > 0.0)) throw std::invalid_argument("batch MAP: lateral_sigma <= 0");
   if (!(o.lateral_sigma_step > 1.0))
     throw std::invalid_argument("batch MAP: lateral_sigma_step must be > 1");
+  const auto& names = estimators::estimatorNames();
+  std::vector<std::string> guesses = o.init_fallbacks;
+  if (o.init == Initialization::kFilter) guesses.push_back(o.init_estimator);
+  for (const std::string& g : guesses)
+    if (g != "dead-reckoning" && std::find(names.begin(), names.end(), g) == names.end())
+      throw std::invalid_argument("batch MAP: unknown initial guess '" + g +
+                                  "' (dead-reckoning or an estimator name)");
 }
 
 }  // namespace
@@ -280,12 +289,32 @@ core::Recording firstSteps(const core::Recording& recording, int max_poses) {
 
 MapInitialGuess filterInitialGuess(const core::Recording& recording, const std::string& name) {
   const auto estimator = estimators::makeEstimator(name, estimators::EstimatorOptions{});
-  const replay::ReplayResult run = replay::replay(recording, *estimator);
+  replay::ReplayOptions replay_options;
+  const int last_step = static_cast<int>(recording.steps.size()) - 1;
+  std::string failure;
+  replay_options.on_step = [&](int step, const estimators::SlamState& state) {
+    if (!failure.empty()) return;
+    const bool full = step % 100 == 0 || step == last_step;
+    if (const auto why = estimators::checkStateHealth(state, full))
+      failure = name + " failed the state health check at step " + std::to_string(step) + " (" +
+                *why + ")";
+  };
+  const replay::ReplayResult run = replay::replay(recording, *estimator, replay_options);
   MapInitialGuess guess;
   guess.poses.reserve(run.trajectory.size());
   for (const replay::StepEstimate& s : run.trajectory) guess.poses.push_back(s.x);
   for (const auto& [id, m] : run.final_map) guess.landmarks[id] = m.p;
+  guess.problem = failure;
   return guess;
+}
+
+std::string initialGuessProblem(const MapInitialGuess& guess) {
+  if (!guess.problem.empty()) return guess.problem;
+  for (std::size_t k = 0; k < guess.poses.size(); ++k)
+    if (!guess.poses[k].allFinite()) return "pose " + std::to_string(k) + " is not finite";
+  for (const auto& [id, p] : guess.landmarks)
+    if (!p.allFinite()) return "landmark " + std::to_string(id) + " is not finite";
+  return {};
 }
 
 MapInitialGuess deadReckoningGuess(const core::Recording& recording) {
@@ -305,16 +334,32 @@ MapInitialGuess deadReckoningGuess(const core::Recording& recording) {
 MapResult solveMap(const core::Recording& recording, const MapOptions& options) {
   const core::Recording rec = firstSteps(recording, options.max_poses);
   validate(rec, options);
+  // The requested guess first, then the fallbacks; the first usable one is solved from.
+  std::vector<std::string> chain;
+  chain.push_back(options.init == Initialization::kFilter ? options.init_estimator
+                                                          : "dead-reckoning");
+  for (const std::string& name : options.init_fallbacks)
+    if (std::find(chain.begin(), chain.end(), name) == chain.end()) chain.push_back(name);
+  std::vector<std::string> rejected;
   const Clock::time_point t0 = Clock::now();
-  MapInitialGuess guess = options.init == Initialization::kFilter
-                              ? filterInitialGuess(rec, options.init_estimator)
-                              : deadReckoningGuess(rec);
-  const double init_time = secondsSince(t0);
-  MapResult result = solveMap(rec, guess, options);
-  result.summary.init_time_s = init_time;
-  result.summary.init =
-      options.init == Initialization::kFilter ? options.init_estimator : "dead-reckoning";
-  return result;
+  for (const std::string& name : chain) {
+    const MapInitialGuess guess =
+        name == "dead-reckoning" ? deadReckoningGuess(rec) : filterInitialGuess(rec, name);
+    const std::string problem = initialGuessProblem(guess);
+    if (!problem.empty()) {
+      rejected.push_back(name + ": " + problem);
+      continue;
+    }
+    const double init_time = secondsSince(t0);
+    MapResult result = solveMap(rec, guess, options);
+    result.summary.init_time_s = init_time;
+    result.summary.init = name;
+    result.summary.init_rejected = rejected;
+    return result;
+  }
+  std::string message = "batch MAP: no usable initial guess";
+  for (const std::string& r : rejected) message += "; " + r;
+  throw InitialGuessError(message);
 }
 
 MapResult solveMap(const core::Recording& rec, const MapInitialGuess& guess,
@@ -326,6 +371,8 @@ MapResult solveMap(const core::Recording& rec, const MapInitialGuess& guess,
     throw std::invalid_argument("batch MAP: the initial guess has " +
                                 std::to_string(guess.poses.size()) + " poses for " +
                                 std::to_string(n) + " steps");
+  if (const std::string problem = initialGuessProblem(guess); !problem.empty())
+    throw std::invalid_argument("batch MAP: unusable initial guess: " + problem);
 
   MapResult result;
   result.source = rec.source;

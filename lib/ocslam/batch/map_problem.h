@@ -24,6 +24,7 @@
 #include <optional>
 #include <string>
 #include <string_view>
+#include <stdexcept>
 #include <vector>
 
 #include "ocslam/core/pose2.h"
@@ -77,6 +78,11 @@ struct MapOptions {
 
   Initialization init = Initialization::kFilter;
   std::string init_estimator = "oc-ekf";  ///< any estimators::makeEstimator name
+  /// Tried in order when the init_estimator's run is unusable (its state failed the health
+  /// checks, or a pose or landmark is not finite): estimator names or "dead-reckoning". Empty:
+  /// no fallback, solveMap throws InitialGuessError instead. Each rejected guess is noted in
+  /// MapSummary::init_rejected.
+  std::vector<std::string> init_fallbacks = {"oc-ukf", "dead-reckoning"};
 
   Gauge gauge = Gauge::kAuto;
   double tiny_start_sigma = 1e-4;  ///< m and rad, for Gauge::kAuto
@@ -109,6 +115,15 @@ struct MapOptions {
 struct MapInitialGuess {
   std::vector<core::Pose2> poses;            ///< one per step
   std::map<int, Eigen::Vector2d> landmarks;  ///< may miss some: first sightings fill them in
+  /// Why the guess must not be used (empty: usable): the filter run that produced it failed the
+  /// state health checks, or a value is not finite. See initialGuessProblem.
+  std::string problem;
+};
+
+/// No usable initial guess (every one tried was rejected; the message lists why).
+class InitialGuessError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
 };
 
 /// A robot pose of the solution.
@@ -142,7 +157,9 @@ struct MapSummary {
   double init_time_s = 0.0;        ///< wall time of the initial guess (filter run)
   double covariance_time_s = 0.0;  ///< wall time of ceres::Covariance (0 if not asked)
   std::string solver;              ///< linearSolverName
-  std::string init;                ///< "oc-ekf", "dead-reckoning", ...
+  std::string init;                ///< "oc-ekf", "dead-reckoning", ...: the guess used
+  /// Guesses tried before it and rejected, as "name: reason" (empty when the first was used).
+  std::vector<std::string> init_rejected;
   bool first_pose_fixed = false;
   // Problem size.
   int odometry_factors = 0;
@@ -170,17 +187,25 @@ struct MapResult {
 core::Recording firstSteps(const core::Recording& recording, int max_poses);
 
 /// Initial guess from a filter run (estimators::makeEstimator(name) + replay::replay): the
-/// per-step robot estimates and the final map. Throws std::invalid_argument for an unknown name.
+/// per-step robot estimates and the final map. The run's state is health-checked after every
+/// step (estimators::checkStateHealth; full check every 100 steps and at the end): the first
+/// failure, or a non-finite value, is reported in MapInitialGuess::problem. Throws
+/// std::invalid_argument for an unknown name.
 MapInitialGuess filterInitialGuess(const core::Recording& recording, const std::string& name);
+/// The first non-finite pose or landmark of `guess` ("pose 12 is not finite"), or guess.problem
+/// when that is set; empty when the guess is usable.
+std::string initialGuessProblem(const MapInitialGuess& guess);
 /// Initial guess by dead reckoning from START; no landmarks (first sightings fill them in).
 MapInitialGuess deadReckoningGuess(const core::Recording& recording);
 
-/// Solves the MAP problem from the initial guess options.init asks for.
+/// Solves the MAP problem from the initial guess options.init asks for, falling back through
+/// options.init_fallbacks when a guess is unusable (InitialGuessError when none is usable).
 MapResult solveMap(const core::Recording& recording, const MapOptions& options = {});
 /// Solves the MAP problem from `guess` (options.init and options.max_poses ignored: the guess
 /// must have one pose per step of `recording`). Throws std::invalid_argument for a recording the
 /// solver cannot express (no steps, a measurement model other than range-bearing or Cartesian,
-/// a guess of the wrong size, invalid options), std::runtime_error if Ceres rejects the options.
+/// a guess of the wrong size or with non-finite values, invalid options), std::runtime_error if
+/// Ceres rejects the options.
 MapResult solveMap(const core::Recording& recording, const MapInitialGuess& guess,
                    const MapOptions& options);
 
