@@ -50,9 +50,9 @@ int main(int argc, char** argv) {
         "initial guess: dead-reckoning or an estimator name (oc-ekf, std-ekf, fej-ekf, ...)")(
         "init-fallback", po::value(&init_fallback)->default_value("oc-ukf,dead-reckoning"),
         "guesses tried in order when the --init filter's run fails its health checks or is "
-        "not finite (comma list; none: fail instead)")(
-        "robust-loss", po::value(&robust)->default_value("none"),
-        "none | huber (on the measurement factors)")(
+        "not finite (comma list; none: fail instead)")("robust-loss",
+                                                       po::value(&robust)->default_value("none"),
+                                                       "none | huber (on the measurement factors)")(
         "robust-scale", po::value(&opt.robust_scale)->default_value(1.0),
         "scale of the robust loss, in sigmas")(
         "max-iterations", po::value(&opt.max_iterations)->default_value(opt.max_iterations),
@@ -145,8 +145,7 @@ int main(int argc, char** argv) {
     std::printf("gauge             %s\n",
                 s.first_pose_fixed ? "first pose held constant" : "START prior");
     std::printf("solver            %s, init %s\n", s.solver.c_str(), s.init.c_str());
-    for (const std::string& r : s.init_rejected)
-      std::printf("  init rejected   %s\n", r.c_str());
+    for (const std::string& r : s.init_rejected) std::printf("  init rejected   %s\n", r.c_str());
     std::printf("iterations        %d\n", s.iterations);
     if (s.stages.size() > 1)
       for (std::size_t i = 0; i < s.stages.size(); ++i)

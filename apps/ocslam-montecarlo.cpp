@@ -73,12 +73,15 @@ int main(int argc, char** argv) {
         "csv-dir", po::value(&csv_dir),
         "write per-step curves (RMSE over runs, mean NEES), one CSV per estimator")(
         "gate", po::bool_switch(&mc.estimator.gate), "chi-square gate on innovations")(
+        "health-interval", po::value(&mc.estimator.health_interval)->default_value(100),
+        "full PSD test of the covariance every N steps (cheap checks every step; 0: cheap only)")(
         "quiet,q", "print only the table");
     po::variables_map vm;
     if (!app::parseOptions(argc, argv, desc, &vm)) return app::kExitOk;
     if (vm.count("quiet")) spdlog::set_level(spdlog::level::warn);
     if (mc.runs < 1) throw app::UsageError("--runs must be at least 1");
     if (mc.threads < 1) throw app::UsageError("--threads must be at least 1");
+    if (mc.estimator.health_interval < 0) throw app::UsageError("--health-interval must be >= 0");
 
     std::function<core::Recording(std::uint64_t)> simulate_run;
     std::string title;

@@ -65,10 +65,14 @@ int main(int argc, char** argv) {
         "write per-step robot estimates and covariances, one CSV per estimator, to this folder")(
         "gate", po::bool_switch(&est_opt.gate), "reject outliers by a chi-square Mahalanobis gate")(
         "gate-probability", po::value(&est_opt.gate_probability)->default_value(0.997),
-        "probability of the gate's chi-square quantile")("quiet,q", "print only the table");
+        "probability of the gate's chi-square quantile")(
+        "health-interval", po::value(&est_opt.health_interval)->default_value(100),
+        "full PSD test of the covariance every N steps (cheap checks every step; 0: cheap only)")(
+        "quiet,q", "print only the table");
     po::variables_map vm;
     if (!app::parseOptions(argc, argv, desc, &vm)) return app::kExitOk;
     if (input.empty()) throw app::UsageError("--input is required");
+    if (est_opt.health_interval < 0) throw app::UsageError("--health-interval must be >= 0");
     if (vm.count("quiet")) spdlog::set_level(spdlog::level::warn);
     io::registerInputPath(input);
     if (!reference_path.empty()) io::registerInputPath(reference_path);

@@ -90,6 +90,24 @@ TEST_P(EveryEstimator, RepeatedRunsAreBitIdentical) {
   }
 }
 
+// Numerical health over a long run (docs/reliability.md): 398 loops of the Table I circle,
+// 100 000 poses and about 2.3 x 10^5 updates, through the replay's health checks (cheap ones at
+// every step, the full PSD test every 100 steps). No estimator may fail a check or produce a NaN.
+TEST_P(EveryEstimator, HundredThousandStepRunStaysHealthy) {
+  sim::CircleScenario sc;
+  sc.loops = 398;
+  const core::Recording rec = sim::simulate(sc, 100);
+  ASSERT_GE(rec.steps.size(), 100000u);
+  const replay::EstimatorRun run = replay::runAndScore(rec, GetParam(), {});
+  EXPECT_EQ(run.failure_step, -1) << GetParam() << ": " << run.failure_reason;
+  ASSERT_EQ(run.result.trajectory.size(), rec.steps.size());
+  EXPECT_TRUE(run.result.trajectory.back().x.allFinite());
+  EXPECT_TRUE(run.result.trajectory.back().P.allFinite());
+  for (const auto& [id, m] : run.result.final_map) EXPECT_TRUE(m.p.allFinite()) << id;
+  EXPECT_EQ(run.result.counters.propagations, static_cast<std::int64_t>(rec.steps.size()) - 1);
+  EXPECT_GT(run.result.counters.updates, 200000);
+}
+
 TEST(MonteCarlo, ResultsDoNotDependOnTheThreadCount) {
   sim::CircleScenario sc;
   sc.loops = 1;

@@ -37,9 +37,9 @@ core::Recording smallRecording() {
 core::Observation rangeBearing(int id, double r, double b, double sr, double sb) {
   core::Observation o;
   o.landmark_id = id;
-  o.z = MeasVec(2);
+  o.z.resize(2);
   o.z << r, b;
-  o.R = MeasCov(2, 2);
+  o.R.resize(2, 2);
   o.R << sr * sr, 0, 0, sb * sb;
   return o;
 }

@@ -294,7 +294,8 @@ MapInitialGuess filterInitialGuess(const core::Recording& recording, const std::
   std::string failure;
   replay_options.on_step = [&](int step, const estimators::SlamState& state) {
     if (!failure.empty()) return;
-    const bool full = step % 100 == 0 || step == last_step;
+    const int interval = estimators::EstimatorOptions{}.health_interval;
+    const bool full = (interval > 0 && step % interval == 0) || step == last_step;
     if (const auto why = estimators::checkStateHealth(state, full))
       failure = name + " failed the state health check at step " + std::to_string(step) + " (" +
                 *why + ")";

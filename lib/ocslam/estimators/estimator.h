@@ -24,6 +24,10 @@ struct EstimatorOptions {
   bool log_jacobians = false;
   /// Landmark capacity to reserve up front (the state grows geometrically beyond it).
   int reserve_landmarks = 0;
+  /// State health checks of a replay (estimators::checkStateHealth): the cheap ones (finite,
+  /// symmetric, non-negative diagonal, PSD robot block) after every step, the full PSD test of
+  /// the whole covariance every health_interval steps and at the last step; 0: cheap ones only.
+  int health_interval = 100;
 };
 
 /// What happened to one observation.

@@ -14,6 +14,7 @@ EstimatorRun runAndScore(const core::Recording& recording, const std::string& na
                          const eval::Reference* reference, int health_interval,
                          const association::AssociatorOptions* association) {
   EstimatorRun run;
+  if (health_interval < 0) health_interval = options.health_interval;
   auto est = estimators::makeEstimator(name, options);
   eval::Reference truth;
   if (!reference && recording.hasTruth()) {

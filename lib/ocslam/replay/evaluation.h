@@ -23,15 +23,15 @@ struct EstimatorRun {
 
 /// Replays `recording` through the estimator `name`, scoring every step against `reference`
 /// (nullptr: the recording's TRUTH when it has one, else no scoring). The state's health is
-/// checked after every step (cheap checks) and fully every `health_interval` steps and at the
-/// last step (estimators::checkStateHealth); at the first failure scoring stops, the failure
-/// is reported and the run counts as unscored.
+/// checked after every step (cheap checks) and fully every `health_interval` steps (-1:
+/// options.health_interval) and at the last step (estimators::checkStateHealth); at the first
+/// failure scoring stops, the failure is reported and the run counts as unscored.
 ///
 /// A recording whose observations carry no landmark ids (Victoria Park raw) is associated by
 /// an association::DataAssociator with `association` options (defaults when nullptr).
 EstimatorRun runAndScore(const core::Recording& recording, const std::string& name,
                          const estimators::EstimatorOptions& options,
-                         const eval::Reference* reference = nullptr, int health_interval = 100,
+                         const eval::Reference* reference = nullptr, int health_interval = -1,
                          const association::AssociatorOptions* association = nullptr);
 
 /// True if any observation of the recording has no landmark id.
