@@ -6,6 +6,8 @@ foreach(src ${OCSLAM_APP_SOURCES})
   add_executable(${app} ${src})
   target_link_libraries(${app} PRIVATE ocslam::ocslam Boost::program_options spdlog::spdlog
                         nlohmann_json::nlohmann_json Ceres::ceres)
+  # Where --plot finds tools/plot_ocslam.py (app/plot.h; $OCSLAM_TOOLS_DIR overrides).
+  target_compile_definitions(${app} PRIVATE OCSLAM_TOOLS_DIR="${PROJECT_SOURCE_DIR}/tools")
   install(TARGETS ${app} RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
   list(APPEND OCSLAM_APPS ${app})
 endforeach()

@@ -5,53 +5,35 @@
 #include <spdlog/spdlog.h>
 
 #include <boost/program_options.hpp>
-#include <cstdio>
 #include <filesystem>
 #include <iostream>
 #include <thread>
 
 #include "ocslam/app/app_main.h"
 #include "ocslam/app/options.h"
+#include "ocslam/app/plot.h"
 #include "ocslam/estimators/estimator_factory.h"
 #include "ocslam/eval/report.h"
 #include "ocslam/io/atomic_file.h"
 #include "ocslam/replay/monte_carlo.h"
+#include "ocslam/replay/monte_carlo_partial.h"
+#include "ocslam/replay/monte_carlo_report.h"
 #include "ocslam/sim/simulator.h"
 
 namespace po = boost::program_options;
 using namespace ocslam;
 
-namespace {
-
-void writeCurves(const std::string& path, const replay::MonteCarloResult& mc,
-                 const replay::MonteCarloEstimatorResult& e) {
-  io::AtomicFile f(path);
-  const auto pr = e.accumulator.positionRmse(), hr = e.accumulator.headingRmse(),
-             ne = e.accumulator.poseNees(), lr = e.accumulator.landmarkRmse(),
-             ln = e.accumulator.landmarkNees();
-  f.stream() << "step,t,position_rmse_m,heading_rmse_rad,pose_nees,landmark_rmse_m,landmark_nees\n";
-  char buf[256];
-  for (std::size_t k = 0; k < pr.size(); ++k) {
-    std::snprintf(buf, sizeof buf, "%zu,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g\n", k,
-                  k < mc.step_times.size() ? mc.step_times[k] : 0.0, pr[k], hr[k], ne[k], lr[k],
-                  ln[k]);
-    f.stream() << buf;
-  }
-  f.commit();
-}
-
-}  // namespace
-
 int main(int argc, char** argv) {
   return app::runMain("ocslam-montecarlo", [&]() -> int {
-    std::string scenario, filters, json_path, csv_dir;
+    std::string scenario, filters, json_path, csv_dir, shard_text, partial_path, plot_dir;
     replay::MonteCarloOptions mc;
     int loops = -1;
     std::uint64_t map_seed = 1;
     po::options_description desc(
         "ocslam-montecarlo: Monte-Carlo study of the SLAM estimators on a simulated scenario\n\n"
         "Usage: ocslam-montecarlo --scenario table1 --runs M --seed S [--filters LIST]\n"
-        "                         [--json OUT] [--threads T] [--csv-dir DIR]\n\n"
+        "                         [--json OUT] [--threads T] [--csv-dir DIR] [--plot DIR]\n"
+        "                         [--shard K/N --partial OUT]   (docs/sharding.md)\n\n"
         "Options");
     desc.add_options()("help,h", "print this help")(
         "scenario", po::value(&scenario)->default_value("table1"),
@@ -73,7 +55,16 @@ int main(int argc, char** argv) {
         "csv-dir", po::value(&csv_dir),
         "write per-step curves (RMSE over runs, mean NEES), one CSV per estimator")(
         "gate", po::bool_switch(&mc.estimator.gate), "chi-square gate on innovations")(
-        "quiet,q", "print only the table");
+        "shard", po::value(&shard_text),
+        "K/N: run only the K-th (1-based) of N contiguous, disjoint slices of the runs "
+        "(by run index; needs --partial)")(
+        "partial", po::value(&partial_path),
+        "write the partial result (sufficient statistics) of these runs; merge partials with "
+        "ocslam-table --merge")(
+        "plot", po::value(&plot_dir),
+        "draw NEES/RMSE figures into DIR (tools/plot_ocslam.py; needs python3-matplotlib, "
+        "else a note; writes the curves there unless --csv-dir)")("quiet,q",
+                                                                  "print only the table");
     po::variables_map vm;
     if (!app::parseOptions(argc, argv, desc, &vm)) return app::kExitOk;
     if (vm.count("quiet")) spdlog::set_level(spdlog::level::warn);
@@ -98,6 +89,28 @@ int main(int argc, char** argv) {
       throw app::UsageError("unknown --scenario '" + scenario + "' (expected table1 or indoor)");
     }
     const auto names = estimators::parseEstimatorList(filters, true);
+    replay::Shard shard;
+    if (!shard_text.empty()) {
+      try {
+        shard = replay::parseShard(shard_text);
+      } catch (const std::invalid_argument& e) {
+        throw app::UsageError(e.what());
+      }
+      if (partial_path.empty()) throw app::UsageError("--shard needs --partial OUT");
+    }
+    const int total_runs = mc.runs;
+    const auto [first_run, end_run] = replay::shardRuns(total_runs, shard);
+    mc.first_run = first_run;
+    mc.runs = end_run - first_run;
+    // Everything that determines the study's numbers: partials merge only if these are equal.
+    const nlohmann::json study = {{"scenario", scenario},     {"runs", total_runs},
+                                  {"seed", mc.seed},          {"map_seed", map_seed},
+                                  {"loops", loops},           {"filters", names},
+                                  {"gate", mc.estimator.gate}};
+    if (!plot_dir.empty()) {
+      std::filesystem::create_directories(plot_dir);
+      if (csv_dir.empty()) csv_dir = plot_dir;
+    }
     if (!csv_dir.empty()) std::filesystem::create_directories(csv_dir);
     int last_pct = -1;
     mc.progress = [&](int done, int total) {
@@ -109,54 +122,29 @@ int main(int argc, char** argv) {
     };
     spdlog::info("{}: {} runs, seed {}, {} threads, estimators: {}", scenario, mc.runs, mc.seed,
                  mc.threads, filters);
+    if (!shard_text.empty())
+      spdlog::info("shard {}/{}: runs {}..{} of {}", shard.index, shard.count, first_run,
+                   end_run - 1, total_runs);
     const replay::MonteCarloResult result = replay::runMonteCarlo(simulate_run, names, mc);
 
-    std::vector<eval::EstimatorReport> rows;
-    for (const auto& e : result.estimators) {
-      eval::EstimatorReport r;
-      r.name = e.name;
-      r.scored = true;
-      r.errors = e.accumulator.summary();
-      r.cpu_time_s = e.cpu_time_s;
-      r.outliers_rejected = e.outliers_rejected;
-      r.cholesky_jitters = e.cholesky_jitters;
-      r.failed_runs = e.failed_runs;
-      r.scored = e.accumulator.runs() > 0;
-      rows.push_back(r);
-    }
-    char head[256];
-    std::snprintf(head, sizeof head, "%s: %d Monte-Carlo runs, seed %llu (wall %.2f s)",
-                  title.c_str(), result.runs, static_cast<unsigned long long>(mc.seed),
-                  result.wall_time_s);
-    std::cout << eval::formatTable(head, rows);
+    std::string heading =
+        replay::monteCarloHeading(title, result.runs, mc.seed, result.wall_time_s);
+    if (!shard_text.empty())
+      heading += " [shard " + shard_text + ": runs " + std::to_string(first_run) + ".." +
+                 std::to_string(end_run - 1) + " of " + std::to_string(total_runs) + "]";
+    std::cout << eval::formatTable(heading, replay::monteCarloRows(result));
 
-    if (!json_path.empty()) {
-      nlohmann::json j;
-      j["scenario"] = scenario;
-      j["runs"] = result.runs;
-      j["seed"] = mc.seed;
-      j["map_seed"] = map_seed;
-      j["reference"] = "truth";
-      j["poses"] = result.step_times.size();
-      j["wall_time_s"] = result.wall_time_s;
-      j["threads"] = mc.threads;
-      j["filters"] = nlohmann::json::array();
-      for (const auto& r : rows) {
-        nlohmann::json f = eval::toJson(r);
-        f.erase("final_pose");
-        f.erase("landmarks_mapped");
-        f["cpu_time_per_run_s"] = r.cpu_time_s / result.runs;
-        f["failed_runs"] = r.failed_runs;
-        f.erase("failure");
-        j["filters"].push_back(f);
-      }
-      // wall time and thread count vary between runs of the same study; everything else is
-      // a function of the inputs and seed.
-      io::writeFileAtomically(json_path, j.dump(2) + "\n");
-    }
-    if (!csv_dir.empty())
-      for (const auto& e : result.estimators)
-        writeCurves(csv_dir + "/" + e.name + "_curves.csv", result, e);
+    if (!json_path.empty())
+      io::writeFileAtomically(json_path,
+                              replay::monteCarloJson(study, result, mc.threads).dump(2) + "\n");
+    if (!partial_path.empty())
+      io::writeFileAtomically(
+          partial_path, replay::partialJson(study, title, shard, result, mc.threads).dump() + "\n");
+    if (!csv_dir.empty()) replay::writeMonteCarloCurves(csv_dir, result);
+    if (!plot_dir.empty())
+      return app::runPlotScript(app::toolsDir(),
+                                {"montecarlo", "--curves", csv_dir, "--runs",
+                                 std::to_string(result.runs), "--out", plot_dir, "--title", title});
     return app::kExitOk;
   });
 }

@@ -11,6 +11,7 @@
 
 #include "ocslam/app/app_main.h"
 #include "ocslam/app/options.h"
+#include "ocslam/app/plot.h"
 #include "ocslam/batch/map_reference.h"
 #include "ocslam/estimators/estimator_factory.h"
 #include "ocslam/eval/reference.h"
@@ -26,7 +27,7 @@ using namespace ocslam;
 int main(int argc, char** argv) {
   return app::runMain("ocslam-replay", [&]() -> int {
     std::string input, format = "auto", filters, json_path, out_dir, reference_path, gps_path,
-                       noise = "covariance", landmarks = "auto";
+                       noise = "covariance", landmarks = "auto", tum_dir, plot_dir;
     double gps_max_dt = 0.1, gps_max_gap = 0.5;
     int max_poses = -1;
     io::DatasetOptions data_opt;
@@ -34,7 +35,8 @@ int main(int argc, char** argv) {
     po::options_description desc(
         "ocslam-replay: replay a recording through SLAM estimators and score them\n\n"
         "Usage: ocslam-replay --input FILE|DIR [--format F] [--filters LIST] [--reference REF]\n"
-        "                     [--gps FILE] [--json OUT] [--out-dir DIR]\n\n"
+        "                     [--gps FILE] [--json OUT] [--out-dir DIR] [--tum DIR] [--plot "
+        "DIR]\n\n"
         "Options");
     desc.add_options()("help,h", "print this help")("input,i", po::value(&input),
                                                     "recording to replay (file or dataset folder)")(
@@ -62,7 +64,14 @@ int main(int argc, char** argv) {
                                                "keep only the first N poses / scans")(
         "json,j", po::value(&json_path), "write the results as JSON to this file")(
         "out-dir,o", po::value(&out_dir),
-        "write per-step robot estimates and covariances, one CSV per estimator, to this folder")(
+        "write per-step robot estimates and covariances, one CSV per estimator, and the final "
+        "maps (<estimator>_landmarks.csv, reference_landmarks.csv) to this folder")(
+        "tum", po::value(&tum_dir),
+        "write the trajectories as TUM (<estimator>.tum: t x y 0 0 0 qz qw) and 2-D "
+        "(<estimator>.pose2d: t x y phi + 3x3 covariance) files, and the reference's, to DIR")(
+        "plot", po::value(&plot_dir),
+        "draw trajectory, error and NEES figures into DIR (tools/plot_ocslam.py; needs "
+        "python3-matplotlib, else a note; writes the --out-dir files there unless given)")(
         "gate", po::bool_switch(&est_opt.gate), "reject outliers by a chi-square Mahalanobis gate")(
         "gate-probability", po::value(&est_opt.gate_probability)->default_value(0.997),
         "probability of the gate's chi-square quantile")("quiet,q", "print only the table");
@@ -128,7 +137,12 @@ int main(int argc, char** argv) {
     }
 
     const auto names = estimators::parseEstimatorList(filters, rec.hasTruth());
+    if (!plot_dir.empty()) {
+      std::filesystem::create_directories(plot_dir);
+      if (out_dir.empty()) out_dir = plot_dir;
+    }
     if (!out_dir.empty()) std::filesystem::create_directories(out_dir);
+    if (!tum_dir.empty()) std::filesystem::create_directories(tum_dir);
     spdlog::info("{} ({}): {} poses, {} landmarks, {} measurements; reference: {}", input,
                  io::datasetFormatName(fmt), rec.steps.size(), rec.landmarkCount(),
                  rec.measurementCount(), scored ? reference.kind : "none");
@@ -159,10 +173,26 @@ int main(int argc, char** argv) {
       for (const auto& r : reports) j["filters"].push_back(eval::toJson(r));
       io::writeFileAtomically(json_path, j.dump(2) + "\n");
     }
-    if (!out_dir.empty())
-      for (const auto& run : runs)
+    if (!out_dir.empty()) {
+      for (const auto& run : runs) {
         replay::writeTrajectoryCsv(out_dir + "/" + run.report.name + ".csv", run,
                                    scored ? &reference : nullptr);
+        replay::writeLandmarksCsv(out_dir + "/" + run.report.name + "_landmarks.csv", run);
+      }
+      if (scored && !reference.landmarks.empty())
+        replay::writeReferenceLandmarksCsv(out_dir + "/reference_landmarks.csv", reference);
+    }
+    if (!tum_dir.empty()) {
+      for (const auto& run : runs) replay::writeTrajectoryTum(tum_dir, run);
+      if (scored) replay::writeReferenceTum(tum_dir, rec, reference);
+    }
+    if (!plot_dir.empty()) {
+      std::vector<std::string> args = {"replay", "--csv",       out_dir,
+                                       "--out",  plot_dir,      "--title",
+                                       title,    "--reference", scored ? reference.kind : "none"};
+      for (const auto& run : runs) args.push_back(run.report.name);
+      return app::runPlotScript(app::toolsDir(), args);
+    }
     return app::kExitOk;
   });
 }

@@ -254,7 +254,7 @@ TEST(Determinism, ReplayGivesByteIdenticalJsonAndCsvAcrossRuns) {
   EXPECT_EQ(withoutCpuTimeLines(a), withoutCpuTimeLines(b));
   EXPECT_NE(withoutCpuTimeLines(a).find("robot_pose_nees"), std::string::npos);
   const auto ca = contents(dir / "a-csv"), cb = contents(dir / "b-csv");
-  EXPECT_EQ(ca.size(), 7u);
+  EXPECT_EQ(ca.size(), 15u);  // 7 trajectories, 7 final maps, the reference map
   EXPECT_TRUE(ca == cb) << "the per-step CSVs differ between two identical runs";
 }
 

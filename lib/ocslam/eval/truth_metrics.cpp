@@ -91,7 +91,7 @@ ErrorSummary summarizeRun(const PerStepErrors& e) {
 void MonteCarloAccumulator::add(const PerStepErrors& run) {
   const std::size_t n = run.size();
   if (runs_ == 0) {
-    for (auto* v : {&pos_sq_, &head_sq_, &nees_, &lm_sq_, &lm_nees_}) v->assign(n, 0.0);
+    for (auto* v : {&pos_sq_, &head_sq_, &nees_, &lm_sq_, &lm_nees_}) v->assign(n, ExactSum());
     lm_runs_.assign(n, 0);
   } else if (n != pos_sq_.size()) {
     throw std::invalid_argument("Monte-Carlo runs must have the same number of steps");
@@ -99,43 +99,155 @@ void MonteCarloAccumulator::add(const PerStepErrors& run) {
   for (char v : run.valid)
     if (!v) throw std::invalid_argument("Monte-Carlo runs need a reference pose at every step");
   for (std::size_t k = 0; k < n; ++k) {
-    pos_sq_[k] += run.position_sq[k];
-    head_sq_[k] += run.heading_sq[k];
-    nees_[k] += run.pose_nees[k];
+    pos_sq_[k].add(run.position_sq[k]);
+    head_sq_[k].add(run.heading_sq[k]);
+    nees_[k].add(run.pose_nees[k]);
     if (run.landmark_count[k] > 0) {
-      lm_sq_[k] += run.landmark_sq[k];
-      lm_nees_[k] += run.landmark_nees[k];
+      lm_sq_[k].add(run.landmark_sq[k]);
+      lm_nees_[k].add(run.landmark_nees[k]);
       ++lm_runs_[k];
     }
   }
   ++runs_;
 }
 
+void MonteCarloAccumulator::merge(const MonteCarloAccumulator& other) {
+  if (other.runs_ == 0) return;
+  if (runs_ == 0) {
+    *this = other;
+    return;
+  }
+  const std::size_t n = pos_sq_.size();
+  if (other.pos_sq_.size() != n)
+    throw std::invalid_argument("Monte-Carlo runs must have the same number of steps");
+  for (std::size_t k = 0; k < n; ++k) {
+    pos_sq_[k].add(other.pos_sq_[k]);
+    head_sq_[k].add(other.head_sq_[k]);
+    nees_[k].add(other.nees_[k]);
+    lm_sq_[k].add(other.lm_sq_[k]);
+    lm_nees_[k].add(other.lm_nees_[k]);
+    lm_runs_[k] += other.lm_runs_[k];
+  }
+  runs_ += other.runs_;
+}
+
+namespace {
+
+// A sum as [partials...] or {"partials": [...], "special": "inf" | "-inf" | "nan"}.
+nlohmann::json sumToJson(const ExactSum& s) {
+  nlohmann::json p = s.partials();
+  if (!s.hasSpecial()) return p;
+  const double v = s.special();
+  return {{"partials", p}, {"special", std::isnan(v) ? "nan" : v > 0 ? "inf" : "-inf"}};
+}
+
+ExactSum sumFromJson(const nlohmann::json& j, const std::string& what) {
+  const nlohmann::json* partials = &j;
+  double special = 0;
+  bool has_special = false;
+  if (j.is_object()) {
+    if (!j.contains("partials") || !j.contains("special") || !j["special"].is_string())
+      throw std::invalid_argument(what + ": expected {\"partials\": [...], \"special\": ...}");
+    partials = &j["partials"];
+    const std::string sp = j["special"];
+    if (sp == "inf")
+      special = HUGE_VAL;
+    else if (sp == "-inf")
+      special = -HUGE_VAL;
+    else if (sp == "nan")
+      special = std::nan("");
+    else
+      throw std::invalid_argument(what + ": expected special inf, -inf or nan");
+    has_special = true;
+  }
+  if (!partials->is_array()) throw std::invalid_argument(what + ": expected an array of numbers");
+  std::vector<double> v;
+  for (const auto& x : *partials) {
+    if (!x.is_number()) throw std::invalid_argument(what + ": expected an array of numbers");
+    const double d = x.get<double>();
+    if (!std::isfinite(d)) throw std::invalid_argument(what + ": expected finite partials");
+    v.push_back(d);
+  }
+  return ExactSum::fromParts(v, special, has_special);
+}
+
+const char* const kSumNames[] = {"position_sq", "heading_sq", "pose_nees", "landmark_sq",
+                                 "landmark_nees"};
+
+}  // namespace
+
+nlohmann::json MonteCarloAccumulator::toJson() const {
+  nlohmann::json j;
+  j["runs"] = runs_;
+  j["steps"] = pos_sq_.size();
+  const std::vector<ExactSum>* sums[] = {&pos_sq_, &head_sq_, &nees_, &lm_sq_, &lm_nees_};
+  for (int i = 0; i < 5; ++i) {
+    nlohmann::json a = nlohmann::json::array();
+    for (const ExactSum& s : *sums[i]) a.push_back(sumToJson(s));
+    j["sums"][kSumNames[i]] = std::move(a);
+  }
+  j["landmark_runs"] = lm_runs_;
+  return j;
+}
+
+MonteCarloAccumulator MonteCarloAccumulator::fromJson(const nlohmann::json& j) {
+  MonteCarloAccumulator a;
+  if (!j.is_object() || !j.contains("runs") || !j["runs"].is_number_integer() ||
+      j["runs"].get<int>() < 0)
+    throw std::invalid_argument("accumulator: expected \"runs\" (a count)");
+  if (!j.contains("steps") || !j["steps"].is_number_unsigned())
+    throw std::invalid_argument("accumulator: expected \"steps\" (a count)");
+  a.runs_ = j["runs"];
+  const std::size_t n = j["steps"];
+  if (a.runs_ == 0) return a;
+  std::vector<ExactSum>* sums[] = {&a.pos_sq_, &a.head_sq_, &a.nees_, &a.lm_sq_, &a.lm_nees_};
+  if (!j.contains("sums") || !j["sums"].is_object())
+    throw std::invalid_argument("accumulator: expected \"sums\"");
+  for (int i = 0; i < 5; ++i) {
+    const std::string name = std::string("sums.") + kSumNames[i];
+    const auto it = j["sums"].find(kSumNames[i]);
+    if (it == j["sums"].end() || !it->is_array() || it->size() != n)
+      throw std::invalid_argument(name + ": expected an array of " + std::to_string(n) + " sums");
+    for (std::size_t k = 0; k < n; ++k)
+      sums[i]->push_back(sumFromJson((*it)[k], name + "[" + std::to_string(k) + "]"));
+  }
+  if (!j.contains("landmark_runs") || !j["landmark_runs"].is_array() ||
+      j["landmark_runs"].size() != n)
+    throw std::invalid_argument("landmark_runs: expected an array of " + std::to_string(n) +
+                                " counts");
+  for (const auto& c : j["landmark_runs"]) {
+    if (!c.is_number_integer() || c.get<int>() < 0 || c.get<int>() > a.runs_)
+      throw std::invalid_argument("landmark_runs: expected counts between 0 and runs");
+    a.lm_runs_.push_back(c.get<int>());
+  }
+  return a;
+}
+
 std::vector<double> MonteCarloAccumulator::positionRmse() const {
   std::vector<double> out(pos_sq_.size());
-  for (std::size_t k = 0; k < out.size(); ++k) out[k] = std::sqrt(pos_sq_[k] / runs_);
+  for (std::size_t k = 0; k < out.size(); ++k) out[k] = std::sqrt(pos_sq_[k].value() / runs_);
   return out;
 }
 std::vector<double> MonteCarloAccumulator::headingRmse() const {
   std::vector<double> out(head_sq_.size());
-  for (std::size_t k = 0; k < out.size(); ++k) out[k] = std::sqrt(head_sq_[k] / runs_);
+  for (std::size_t k = 0; k < out.size(); ++k) out[k] = std::sqrt(head_sq_[k].value() / runs_);
   return out;
 }
 std::vector<double> MonteCarloAccumulator::poseNees() const {
   std::vector<double> out(nees_.size());
-  for (std::size_t k = 0; k < out.size(); ++k) out[k] = nees_[k] / runs_;
+  for (std::size_t k = 0; k < out.size(); ++k) out[k] = nees_[k].value() / runs_;
   return out;
 }
 std::vector<double> MonteCarloAccumulator::landmarkRmse() const {
   std::vector<double> out(lm_sq_.size(), 0.0);
   for (std::size_t k = 0; k < out.size(); ++k)
-    if (lm_runs_[k] > 0) out[k] = std::sqrt(lm_sq_[k] / lm_runs_[k]);
+    if (lm_runs_[k] > 0) out[k] = std::sqrt(lm_sq_[k].value() / lm_runs_[k]);
   return out;
 }
 std::vector<double> MonteCarloAccumulator::landmarkNees() const {
   std::vector<double> out(lm_nees_.size(), 0.0);
   for (std::size_t k = 0; k < out.size(); ++k)
-    if (lm_runs_[k] > 0) out[k] = lm_nees_[k] / lm_runs_[k];
+    if (lm_runs_[k] > 0) out[k] = lm_nees_[k].value() / lm_runs_[k];
   return out;
 }
 

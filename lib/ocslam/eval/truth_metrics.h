@@ -9,10 +9,12 @@
 
 #include <Eigen/Core>
 #include <map>
+#include <nlohmann/json.hpp>
 #include <vector>
 
 #include "ocslam/core/pose2.h"
 #include "ocslam/estimators/slam_state.h"
+#include "ocslam/eval/exact_sum.h"
 #include "ocslam/eval/reference.h"
 
 namespace ocslam::eval {
@@ -57,10 +59,14 @@ void poseErrors(const core::Pose2& truth, const core::Pose2& est, const Eigen::M
 /// One run's summary (sqrt of time means; NEES time means).
 ErrorSummary summarizeRun(const PerStepErrors& e);
 
-/// Monte-Carlo accumulation over runs of equal length.
+/// Monte-Carlo accumulation over runs of equal length. The per-step sums over runs are exact
+/// (ExactSum), so the result depends only on the set of runs added, not on their order or on
+/// how they were split between accumulators that are merged afterwards (shards).
 class MonteCarloAccumulator {
  public:
   void add(const PerStepErrors& run);
+  /// Adds every run `other` has seen (runs of the same length; throws std::invalid_argument).
+  void merge(const MonteCarloAccumulator& other);
   ErrorSummary summary() const;
   int runs() const { return runs_; }
   /// Per-step curves: RMSE over runs and mean NEES over runs.
@@ -70,9 +76,14 @@ class MonteCarloAccumulator {
   std::vector<double> landmarkRmse() const;
   std::vector<double> landmarkNees() const;
 
+  /// The sufficient statistics (run count, per-step exact sums, landmark run counts) as JSON,
+  /// and back (docs/sharding.md); fromJson throws std::invalid_argument naming the bad field.
+  nlohmann::json toJson() const;
+  static MonteCarloAccumulator fromJson(const nlohmann::json& j);
+
  private:
   int runs_ = 0;
-  std::vector<double> pos_sq_, head_sq_, nees_, lm_sq_, lm_nees_;
+  std::vector<ExactSum> pos_sq_, head_sq_, nees_, lm_sq_, lm_nees_;
   std::vector<int> lm_runs_;
 };
 

@@ -1,11 +1,13 @@
 #include "ocslam/replay/evaluation.h"
 
+#include <algorithm>
 #include <cstdio>
 #include <optional>
 
 #include "ocslam/estimators/estimator_factory.h"
 #include "ocslam/estimators/state_health.h"
 #include "ocslam/io/atomic_file.h"
+#include "ocslam/io/trajectory_writer.h"
 
 namespace ocslam::replay {
 
@@ -96,6 +98,53 @@ void writeTrajectoryCsv(const std::string& path, const EstimatorRun& run,
     out << "\n";
   }
   f.commit();
+}
+
+void writeLandmarksCsv(const std::string& path, const EstimatorRun& run) {
+  io::AtomicFile f(path);
+  f.stream() << "id,x,y,P_xx,P_xy,P_yy\n";
+  char buf[256];
+  for (const auto& [id, m] : run.result.final_map) {
+    std::snprintf(buf, sizeof buf, "%d,%.17g,%.17g,%.17g,%.17g,%.17g\n", id, m.p(0), m.p(1),
+                  m.P(0, 0), m.P(0, 1), m.P(1, 1));
+    f.stream() << buf;
+  }
+  f.commit();
+}
+
+void writeReferenceLandmarksCsv(const std::string& path, const eval::Reference& reference) {
+  io::AtomicFile f(path);
+  f.stream() << "id,x,y,scored\n";
+  char buf[256];
+  for (const auto& [id, p] : reference.landmarks) {
+    const bool scored =
+        reference.scored_landmarks.empty() ||
+        std::find(reference.scored_landmarks.begin(), reference.scored_landmarks.end(), id) !=
+            reference.scored_landmarks.end();
+    std::snprintf(buf, sizeof buf, "%d,%.17g,%.17g,%d\n", id, p(0), p(1), scored ? 1 : 0);
+    f.stream() << buf;
+  }
+  f.commit();
+}
+
+void writeTrajectoryTum(const std::string& dir, const EstimatorRun& run) {
+  std::vector<io::TimedPose2> poses;
+  poses.reserve(run.result.trajectory.size());
+  for (const StepEstimate& s : run.result.trajectory) poses.push_back({s.t, s.x, s.P});
+  io::writeTum(dir + "/" + run.report.name + ".tum", poses);
+  io::writePose2d(dir + "/" + run.report.name + ".pose2d", poses);
+}
+
+bool writeReferenceTum(const std::string& dir, const core::Recording& recording,
+                       const eval::Reference& reference) {
+  if (!reference.has_heading) return false;
+  std::vector<io::TimedPose2> poses;
+  for (std::size_t k = 0; k < reference.poses.size() && k < recording.steps.size(); ++k)
+    if (reference.validAt(k))
+      poses.push_back({recording.steps[k].t, reference.poses[k], Eigen::Matrix3d::Zero()});
+  io::writeTum(dir + "/reference.tum", poses);
+  io::writePose2d(dir + "/reference.pose2d", poses);
+  return true;
 }
 
 }  // namespace ocslam::replay

@@ -5,6 +5,7 @@
 #include <map>
 #include <mutex>
 #include <optional>
+#include <stdexcept>
 #include <thread>
 
 #include "ocslam/replay/evaluation.h"
@@ -29,12 +30,40 @@ std::uint64_t runSeed(std::uint64_t seed, int run) {
   return z ^ (z >> 31);
 }
 
+Shard parseShard(const std::string& text) {
+  const auto slash = text.find('/');
+  const auto bad = [&]() {
+    return std::invalid_argument("--shard '" + text + "': expected K/N with 1 <= K <= N");
+  };
+  if (slash == std::string::npos) throw bad();
+  Shard s;
+  try {
+    std::size_t a = 0, b = 0;
+    const std::string k = text.substr(0, slash), n = text.substr(slash + 1);
+    s.index = std::stoi(k, &a);
+    s.count = std::stoi(n, &b);
+    if (a != k.size() || b != n.size() || k.empty() || n.empty()) throw bad();
+  } catch (const std::logic_error&) {
+    throw bad();
+  }
+  if (s.count < 1 || s.index < 1 || s.index > s.count) throw bad();
+  return s;
+}
+
+std::pair<int, int> shardRuns(int total_runs, const Shard& shard) {
+  const auto at = [&](int k) {
+    return static_cast<int>(static_cast<long long>(total_runs) * k / shard.count);
+  };
+  return {at(shard.index - 1), at(shard.index)};
+}
+
 MonteCarloResult runMonteCarlo(const std::function<core::Recording(std::uint64_t)>& simulate_run,
                                const std::vector<std::string>& names,
                                const MonteCarloOptions& options) {
   const auto wall0 = std::chrono::steady_clock::now();
   MonteCarloResult result;
   result.runs = options.runs;
+  result.first_run = options.first_run;
   for (const std::string& n : names) result.estimators.push_back({n, {}, 0, 0, 0, 0});
 
   std::atomic<int> next{0};

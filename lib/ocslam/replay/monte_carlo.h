@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <functional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "ocslam/core/recording.h"
@@ -39,10 +40,21 @@ struct MonteCarloEstimatorResult {
 
 struct MonteCarloResult {
   std::vector<MonteCarloEstimatorResult> estimators;
-  std::vector<double> step_times;  ///< t of every pose (from run 0)
+  std::vector<double> step_times;  ///< t of every pose (from the first run)
   double wall_time_s = 0;
   int runs = 0;
+  int first_run = 0;  ///< index of the first run (options.first_run)
 };
+
+/// Shard K of N (1-based K) of a study: `--shard K/N`.
+struct Shard {
+  int index = 1, count = 1;
+};
+/// Parses "K/N" (1 <= K <= N); throws std::invalid_argument otherwise.
+Shard parseShard(const std::string& text);
+/// The run indices [first, last) of `shard` among `total_runs`: contiguous blocks
+/// [floor((K-1) M / N), floor(K M / N)), so the N shards are disjoint and cover [0, M) in order.
+std::pair<int, int> shardRuns(int total_runs, const Shard& shard);
 
 /// The seed of run i of a study with seed `seed` (splitmix64 of both).
 std::uint64_t runSeed(std::uint64_t seed, int run);

@@ -1,0 +1,221 @@
+#include "ocslam/eval/result_table.h"
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <sstream>
+
+#include "ocslam/eval/exact_sum.h"
+#include "ocslam/io/input_error.h"
+
+namespace ocslam::eval {
+
+const std::vector<TableMetric>& tableMetrics() {
+  static const std::vector<TableMetric> m = {
+      {"robot_position_rmse_m", "Position RMSE (m)"},
+      {"robot_heading_rmse_rad", "Heading RMSE (rad)"},
+      {"robot_pose_nees", "Pose NEES"},
+      {"landmark_position_rmse_m", "Landmark RMSE (m)"},
+      {"landmark_position_nees", "Landmark NEES"},
+      {"cpu_time_s", "CPU time (s)"},
+  };
+  return m;
+}
+
+namespace {
+
+std::string datasetLabel(const nlohmann::json& j) {
+  if (j.contains("scenario") && j["scenario"].is_string()) return j["scenario"];
+  std::string input = j["input"];
+  while (input.size() > 1 && input.back() == '/') input.pop_back();
+  const std::string name = std::filesystem::path(input).filename().string();
+  return name.empty() ? input : name;
+}
+
+}  // namespace
+
+ResultTable aggregateResults(const std::vector<std::pair<std::string, nlohmann::json>>& results) {
+  const auto& metrics = tableMetrics();
+  struct Acc {
+    std::vector<std::vector<double>> values;
+  };
+  ResultTable t;
+  std::vector<Acc> accs;
+  for (const auto& [path, j] : results) {
+    if (j.is_object() && j.contains("format") && j["format"] == "ocslam-montecarlo-partial")
+      throw io::InputError(path, 0,
+                           "expected a result, not a partial (merge partials with --merge)");
+    if (!j.is_object() || !j.contains("filters") || !j["filters"].is_array() ||
+        !((j.contains("input") && j["input"].is_string()) ||
+          (j.contains("scenario") && j["scenario"].is_string())))
+      throw io::InputError(path, 0,
+                           "expected an ocslam result (JSON of ocslam-replay or ocslam-montecarlo "
+                           "with \"input\" or \"scenario\" and \"filters\")");
+    const std::string dataset = datasetLabel(j);
+    const std::string reference = j.contains("reference") && j["reference"].is_string()
+                                      ? j["reference"].get<std::string>()
+                                      : "none";
+    for (const auto& f : j["filters"]) {
+      if (!f.is_object() || !f.contains("name") || !f["name"].is_string())
+        throw io::InputError(path, 0, "expected every filter to have a \"name\"");
+      const std::string name = f["name"];
+      std::size_t r = 0;
+      while (r < t.rows.size() &&
+             !(t.rows[r].dataset == dataset && t.rows[r].reference == reference &&
+               t.rows[r].estimator == name))
+        ++r;
+      if (r == t.rows.size()) {
+        t.rows.push_back({dataset, reference, name, 0, std::vector<MetricStats>(metrics.size())});
+        accs.push_back({std::vector<std::vector<double>>(metrics.size())});
+      }
+      ++t.rows[r].runs;
+      for (std::size_t m = 0; m < metrics.size(); ++m) {
+        const auto it = f.find(metrics[m].key);
+        if (it == f.end() || it->is_null()) continue;
+        if (!it->is_number())
+          throw io::InputError(path, 0,
+                               name + ": expected \"" + metrics[m].key + "\" to be a number");
+        accs[r].values[m].push_back(it->get<double>());
+      }
+    }
+    ++t.results;
+  }
+  for (std::size_t r = 0; r < t.rows.size(); ++r)
+    for (std::size_t m = 0; m < metrics.size(); ++m) {
+      const std::vector<double>& v = accs[r].values[m];
+      MetricStats& s = t.rows[r].metrics[m];
+      s.n = static_cast<int>(v.size());
+      if (s.n == 0) continue;
+      ExactSum sum;
+      for (double x : v) sum.add(x);
+      s.mean = sum.value() / s.n;
+      if (s.n >= 2) {
+        ExactSum sq;
+        for (double x : v) sq.add((x - s.mean) * (x - s.mean));
+        s.std = std::sqrt(sq.value() / (s.n - 1));
+      }
+    }
+  return t;
+}
+
+namespace {
+
+std::string num(double v, const char* fmt = "%.4f") {
+  char buf[64];
+  if (std::isfinite(v) && std::abs(v) < 1e5 && (v == 0 || std::abs(v) >= 1e-3))
+    std::snprintf(buf, sizeof buf, fmt, v);
+  else
+    std::snprintf(buf, sizeof buf, "%.4g", v);
+  return buf;
+}
+
+std::string exact(double v) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.17g", v);
+  return buf;
+}
+
+std::string csvField(const std::string& s) {
+  if (s.find_first_of(",\"\n") == std::string::npos) return s;
+  std::string out = "\"";
+  for (char c : s) out += c == '"' ? std::string("\"\"") : std::string(1, c);
+  return out + "\"";
+}
+
+std::string latexEscape(const std::string& s) {
+  std::string out;
+  for (char c : s) {
+    if (c == '_' || c == '&' || c == '%' || c == '#' || c == '$' || c == '{' || c == '}')
+      out += '\\';
+    out += c;
+  }
+  return out;
+}
+
+}  // namespace
+
+std::string formatMarkdown(const ResultTable& t) {
+  std::ostringstream out;
+  out << "| dataset | reference | estimator | runs |";
+  for (const auto& m : tableMetrics()) out << " " << m.label << " |";
+  out << "\n|---|---|---|---:|";
+  for (std::size_t m = 0; m < tableMetrics().size(); ++m) out << "---:|";
+  out << "\n";
+  for (const ResultRow& r : t.rows) {
+    out << "| " << r.dataset << " | " << r.reference << " | " << r.estimator << " | " << r.runs
+        << " |";
+    for (const MetricStats& s : r.metrics) {
+      if (s.n == 0)
+        out << " - |";
+      else if (s.n == 1)
+        out << " " << num(s.mean) << " |";
+      else
+        out << " " << num(s.mean) << " ± " << num(s.std) << " |";
+    }
+    out << "\n";
+  }
+  return out.str();
+}
+
+std::string formatCsv(const ResultTable& t) {
+  std::ostringstream out;
+  out << "dataset,reference,estimator,runs";
+  for (const auto& m : tableMetrics()) out << "," << m.key << "_mean," << m.key << "_std";
+  out << "\n";
+  for (const ResultRow& r : t.rows) {
+    out << csvField(r.dataset) << "," << csvField(r.reference) << "," << csvField(r.estimator)
+        << "," << r.runs;
+    for (const MetricStats& s : r.metrics)
+      out << "," << (s.n ? exact(s.mean) : "") << "," << (s.n >= 2 ? exact(s.std) : "");
+    out << "\n";
+  }
+  return out.str();
+}
+
+std::string formatLatex(const ResultTable& t) {
+  std::ostringstream out;
+  const std::size_t nm = tableMetrics().size();
+  out << "% ocslam-table: mean $\\pm$ sample standard deviation over runs\n";
+  out << "\\begin{tabular}{lllr" << std::string(nm, 'r') << "}\n\\toprule\n";
+  out << "Dataset & Reference & Estimator & Runs";
+  for (const auto& m : tableMetrics()) out << " & " << latexEscape(m.label);
+  out << " \\\\\n\\midrule\n";
+  for (const ResultRow& r : t.rows) {
+    out << latexEscape(r.dataset) << " & " << latexEscape(r.reference) << " & "
+        << latexEscape(r.estimator) << " & " << r.runs;
+    for (const MetricStats& s : r.metrics) {
+      if (s.n == 0)
+        out << " & --";
+      else if (s.n == 1)
+        out << " & $" << num(s.mean) << "$";
+      else
+        out << " & $" << num(s.mean) << " \\pm " << num(s.std) << "$";
+    }
+    out << " \\\\\n";
+  }
+  out << "\\bottomrule\n\\end{tabular}\n";
+  return out.str();
+}
+
+nlohmann::json toJson(const ResultTable& t) {
+  nlohmann::json j;
+  j["results"] = t.results;
+  j["rows"] = nlohmann::json::array();
+  for (const ResultRow& r : t.rows) {
+    nlohmann::json row = {{"dataset", r.dataset},
+                          {"reference", r.reference},
+                          {"estimator", r.estimator},
+                          {"runs", r.runs}};
+    for (std::size_t m = 0; m < r.metrics.size(); ++m) {
+      const MetricStats& s = r.metrics[m];
+      row[tableMetrics()[m].key] = {
+          {"n", s.n},
+          {"mean", s.n ? nlohmann::json(s.mean) : nlohmann::json(nullptr)},
+          {"std", s.n >= 2 ? nlohmann::json(s.std) : nlohmann::json(nullptr)}};
+    }
+    j["rows"].push_back(row);
+  }
+  return j;
+}
+
+}  // namespace ocslam::eval

@@ -1,0 +1,50 @@
+#pragma once
+// ocslam-table: many JSON results (ocslam-replay --json, ocslam-montecarlo --json, merged
+// studies) aggregated into one table of datasets x estimators with the mean and the standard
+// deviation of every metric over the results ("runs") of each pair, as Markdown, CSV, LaTeX
+// or JSON (docs/outputs.md).
+//   dataset: the replay's input file name (its last path component) or the Monte-Carlo
+//            scenario; results scored against different references are different rows.
+//   mean:    exact sum / n (order-free); std: sample standard deviation (n - 1), absent
+//            (null, "-") for n < 2. A metric a result has as null (not scored) is left out
+//            of that metric's n.
+
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+namespace ocslam::eval {
+
+struct TableMetric {
+  const char* key;    ///< the JSON field
+  const char* label;  ///< column heading with units
+};
+/// The aggregated metrics, in column order.
+const std::vector<TableMetric>& tableMetrics();
+
+struct MetricStats {
+  int n = 0;
+  double mean = 0, std = 0;  ///< std only when n >= 2
+};
+
+struct ResultRow {
+  std::string dataset, reference, estimator;
+  int runs = 0;                      ///< results that had this estimator
+  std::vector<MetricStats> metrics;  ///< one per tableMetrics()
+};
+
+struct ResultTable {
+  std::vector<ResultRow> rows;  ///< in order of first appearance
+  int results = 0;
+};
+
+/// Aggregates results (path, parsed JSON). Throws io::InputError ("file: what was expected")
+/// for a JSON that is not an ocslam result (partials: use --merge).
+ResultTable aggregateResults(const std::vector<std::pair<std::string, nlohmann::json>>& results);
+
+std::string formatMarkdown(const ResultTable& table);
+std::string formatCsv(const ResultTable& table);
+std::string formatLatex(const ResultTable& table);
+nlohmann::json toJson(const ResultTable& table);
+
+}  // namespace ocslam::eval

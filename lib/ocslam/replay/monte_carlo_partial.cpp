@@ -1,0 +1,170 @@
+#include "ocslam/replay/monte_carlo_partial.h"
+
+#include <algorithm>
+#include <stdexcept>
+
+#include "ocslam/io/input_error.h"
+#include "ocslam/io/json_file.h"
+
+namespace ocslam::replay {
+
+nlohmann::json partialJson(const nlohmann::json& study, const std::string& title,
+                           const Shard& shard, const MonteCarloResult& result, int threads) {
+  nlohmann::json j;
+  j["format"] = kPartialFormat;
+  j["version"] = kPartialVersion;
+  j["study"] = study;
+  j["title"] = title;
+  j["shard"] = {{"index", shard.index},
+                {"count", shard.count},
+                {"first_run", result.first_run},
+                {"runs", result.runs}};
+  j["step_times"] = result.step_times;
+  j["wall_time_s"] = result.wall_time_s;
+  j["threads"] = threads;
+  j["filters"] = nlohmann::json::array();
+  for (const auto& e : result.estimators)
+    j["filters"].push_back({{"name", e.name},
+                            {"cpu_time_s", e.cpu_time_s},
+                            {"outliers_rejected", e.outliers_rejected},
+                            {"cholesky_jitters", e.cholesky_jitters},
+                            {"failed_runs", e.failed_runs},
+                            {"accumulator", e.accumulator.toJson()}});
+  return j;
+}
+
+namespace {
+
+struct Partial {
+  std::string path;
+  nlohmann::json study;
+  std::string title;
+  MonteCarloResult result;
+  int threads = 0;
+};
+
+template <class T>
+T field(const nlohmann::json& j, const char* key, const std::string& path,
+        const std::string& what) {
+  const auto it = j.find(key);
+  if (it == j.end())
+    throw io::InputError(path, 0, "expected \"" + std::string(key) + "\" (" + what + ")");
+  try {
+    return it->get<T>();
+  } catch (const nlohmann::json::exception&) {
+    throw io::InputError(path, 0, "expected \"" + std::string(key) + "\" to be " + what);
+  }
+}
+
+Partial loadPartial(const std::string& path) {
+  const nlohmann::json j = io::loadJsonFile(path);
+  if (!j.is_object() || j.value("format", "") != kPartialFormat)
+    throw io::InputError(path, 0,
+                         std::string("expected a partial result (\"format\": \"") + kPartialFormat +
+                             "\", written by ocslam-montecarlo --partial)");
+  if (field<int>(j, "version", path, "an integer") != kPartialVersion)
+    throw io::InputError(path, 0, "expected version " + std::to_string(kPartialVersion));
+  Partial p;
+  p.path = path;
+  p.study = j.contains("study") && j["study"].is_object()
+                ? j["study"]
+                : throw io::InputError(path, 0, "expected a \"study\" object");
+  p.title = field<std::string>(j, "title", path, "a string");
+  const nlohmann::json shard = field<nlohmann::json>(j, "shard", path, "an object");
+  p.result.first_run = field<int>(shard, "first_run", path, "a run index");
+  p.result.runs = field<int>(shard, "runs", path, "a run count");
+  if (p.result.first_run < 0 || p.result.runs < 0)
+    throw io::InputError(path, 0, "expected a non-negative first_run and runs");
+  p.result.step_times = field<std::vector<double>>(j, "step_times", path, "an array of times");
+  p.result.wall_time_s = field<double>(j, "wall_time_s", path, "a number");
+  p.threads = field<int>(j, "threads", path, "an integer");
+  const nlohmann::json filters = field<nlohmann::json>(j, "filters", path, "an array");
+  if (!filters.is_array()) throw io::InputError(path, 0, "expected \"filters\" to be an array");
+  for (const auto& f : filters) {
+    MonteCarloEstimatorResult e;
+    e.name = field<std::string>(f, "name", path, "a string");
+    e.cpu_time_s = field<double>(f, "cpu_time_s", path, "a number");
+    e.outliers_rejected = field<long long>(f, "outliers_rejected", path, "an integer");
+    e.cholesky_jitters = field<long long>(f, "cholesky_jitters", path, "an integer");
+    e.failed_runs = field<int>(f, "failed_runs", path, "an integer");
+    try {
+      e.accumulator = eval::MonteCarloAccumulator::fromJson(
+          field<nlohmann::json>(f, "accumulator", path, "an object"));
+    } catch (const std::invalid_argument& ex) {
+      throw io::InputError(path, 0, e.name + ": " + ex.what());
+    }
+    if (e.accumulator.runs() + e.failed_runs != p.result.runs)
+      throw io::InputError(path, 0,
+                           e.name + ": expected scored + failed runs = the shard's " +
+                               std::to_string(p.result.runs) + " runs");
+    p.result.estimators.push_back(std::move(e));
+  }
+  return p;
+}
+
+}  // namespace
+
+MergedStudy mergePartials(const std::vector<std::string>& paths) {
+  if (paths.empty()) throw std::invalid_argument("no partial results to merge");
+  std::vector<Partial> parts;
+  for (const std::string& path : paths) parts.push_back(loadPartial(path));
+  std::stable_sort(parts.begin(), parts.end(), [](const Partial& a, const Partial& b) {
+    return a.result.first_run < b.result.first_run;
+  });
+  const Partial& first = parts.front();
+  MergedStudy m;
+  m.study = first.study;
+  m.title = first.title;
+  m.partials = static_cast<int>(parts.size());
+  const int total = m.study.value("runs", -1);
+  if (total < 1) throw io::InputError(first.path, 0, "expected study.runs (the study's run count)");
+
+  MonteCarloResult& r = m.result;
+  r.runs = total;
+  for (const auto& e : first.result.estimators) r.estimators.push_back({e.name, {}, 0, 0, 0, 0});
+  int next = 0;  // the run ranges, in order, must tile [0, total)
+  for (const Partial& p : parts) {
+    if (p.study != m.study || p.title != m.title)
+      throw io::InputError(p.path, 0,
+                           "expected a partial of the same study as " + first.path + " (study " +
+                               first.study.dump() + ")");
+    if (p.result.first_run != next)
+      throw io::InputError(p.path, 0,
+                           p.result.first_run < next
+                               ? "expected runs disjoint from the other partials' (run " +
+                                     std::to_string(p.result.first_run) + " is covered twice)"
+                               : "expected the runs " + std::to_string(next) + ".." +
+                                     std::to_string(p.result.first_run - 1) +
+                                     " in some partial (missing)");
+    next += p.result.runs;
+    if (p.result.estimators.size() != r.estimators.size())
+      throw io::InputError(p.path, 0, "expected the same estimators as " + first.path);
+    if (p.result.runs == 0) continue;
+    if (r.step_times.empty()) r.step_times = p.result.step_times;  // the first run's, as unsharded
+    for (std::size_t i = 0; i < r.estimators.size(); ++i) {
+      const MonteCarloEstimatorResult& src = p.result.estimators[i];
+      MonteCarloEstimatorResult& dst = r.estimators[i];
+      if (src.name != dst.name)
+        throw io::InputError(p.path, 0, "expected the same estimators as " + first.path);
+      try {
+        dst.accumulator.merge(src.accumulator);
+      } catch (const std::invalid_argument& ex) {
+        throw io::InputError(p.path, 0, src.name + ": " + ex.what());
+      }
+      dst.cpu_time_s += src.cpu_time_s;
+      dst.outliers_rejected += src.outliers_rejected;
+      dst.cholesky_jitters += src.cholesky_jitters;
+      dst.failed_runs += src.failed_runs;
+    }
+    r.wall_time_s += p.result.wall_time_s;
+    m.threads = std::max(m.threads, p.threads);
+  }
+  if (next != total)
+    throw io::InputError(parts.back().path, 0,
+                         "expected partials covering all " + std::to_string(total) +
+                             " runs of the study (runs " + std::to_string(next) + ".." +
+                             std::to_string(total - 1) + " are missing)");
+  return m;
+}
+
+}  // namespace ocslam::replay

@@ -1,0 +1,425 @@
+// Results that travel (docs/outputs.md, docs/sharding.md): exact sums, sharded Monte-Carlo
+// studies merged into exactly the unsharded numbers, TUM / pose2d trajectories (the yaw
+// quaternion), ocslam-table's aggregation and formats, and the --plot policy.
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <iterator>
+#include <nlohmann/json.hpp>
+#include <random>
+#include <sstream>
+
+#include "ocslam/app/plot.h"
+#include "ocslam/core/angles.h"
+#include "ocslam/eval/exact_sum.h"
+#include "ocslam/eval/result_table.h"
+#include "ocslam/eval/truth_metrics.h"
+#include "ocslam/io/corner_log.h"
+#include "ocslam/io/input_error.h"
+#include "ocslam/io/trajectory_writer.h"
+#include "ocslam/replay/monte_carlo.h"
+#include "ocslam/replay/monte_carlo_partial.h"
+#include "ocslam/sim/simulator.h"
+#include "test_support.h"
+
+namespace ocslam {
+namespace {
+
+using testing::appPath;
+using testing::run;
+using testing::TempDir;
+
+// Numbers over 40 orders of magnitude, both signs: naive sums of them depend on the order.
+std::vector<double> awkwardNumbers(int n, unsigned seed) {
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> mant(-1.0, 1.0);
+  std::uniform_int_distribution<int> expo(-20, 20);
+  std::vector<double> v;
+  for (int i = 0; i < n; ++i) v.push_back(std::ldexp(mant(rng), 3 * expo(rng)));
+  return v;
+}
+
+TEST(ExactSum, IsExactAndIndependentOfOrderAndGrouping) {
+  eval::ExactSum s;
+  for (double x : {1e16, 1.0, -1e16}) s.add(x);
+  EXPECT_EQ(s.value(), 1.0);  // a naive sum gives 0
+  eval::ExactSum t;
+  for (double x : {0.1, 0.2, 0.3, -0.6}) t.add(x);
+  // The exact sum of these four doubles, rounded once (a naive sum gives 1.1e-16).
+  EXPECT_EQ(t.value(), 2.7755575615628914e-17);
+
+  std::vector<double> v = awkwardNumbers(2000, 7);
+  eval::ExactSum forward, backward, merged, parts[3];
+  for (double x : v) forward.add(x);
+  for (auto it = v.rbegin(); it != v.rend(); ++it) backward.add(*it);
+  for (std::size_t i = 0; i < v.size(); ++i) parts[(i * 7) % 3].add(v[i]);
+  for (auto& p : parts) merged.add(p);
+  double naive_fwd = 0, naive_bwd = 0;
+  for (double x : v) naive_fwd += x;
+  for (auto it = v.rbegin(); it != v.rend(); ++it) naive_bwd += *it;
+  ASSERT_NE(naive_fwd, naive_bwd);  // the data really is order-sensitive
+  EXPECT_EQ(forward.value(), backward.value());
+  EXPECT_EQ(forward.value(), merged.value());
+  const auto back = eval::ExactSum::fromParts(merged.partials(), 0, false);
+  EXPECT_EQ(back.value(), forward.value());
+
+  eval::ExactSum inf;
+  inf.add(1.0);
+  inf.add(HUGE_VAL);
+  EXPECT_EQ(inf.value(), HUGE_VAL);
+  inf.add(-HUGE_VAL);
+  EXPECT_TRUE(std::isnan(inf.value()));
+}
+
+eval::PerStepErrors randomRun(std::mt19937_64& rng, std::size_t n) {
+  std::exponential_distribution<double> e(1.0);
+  eval::PerStepErrors r;
+  for (std::size_t k = 0; k < n; ++k) {
+    r.valid.push_back(1);
+    r.position_sq.push_back(e(rng) * 1e-3);
+    r.heading_sq.push_back(e(rng) * 1e-5);
+    r.pose_nees.push_back(e(rng) * 3);
+    const int c = k % 5 == 0 ? 0 : 1 + static_cast<int>(k % 3);
+    r.landmark_count.push_back(c);
+    r.landmark_sq.push_back(c ? e(rng) * 1e-2 : 0.0);
+    r.landmark_nees.push_back(c ? e(rng) * 2 : 0.0);
+  }
+  return r;
+}
+
+TEST(MonteCarloAccumulator, MergedShardsAndJsonRoundTripGiveTheSameBits) {
+  std::mt19937_64 rng(3);
+  std::vector<eval::PerStepErrors> runs;
+  for (int i = 0; i < 9; ++i) runs.push_back(randomRun(rng, 40));
+  eval::MonteCarloAccumulator all, a, b, merged;
+  for (const auto& r : runs) all.add(r);
+  for (int i = 0; i < 9; ++i) (i < 4 ? a : b).add(runs[i]);
+  // Through JSON text, as partial files do.
+  const auto ja = nlohmann::json::parse(a.toJson().dump());
+  const auto jb = nlohmann::json::parse(b.toJson().dump());
+  merged.merge(eval::MonteCarloAccumulator::fromJson(jb));  // any order
+  merged.merge(eval::MonteCarloAccumulator::fromJson(ja));
+  EXPECT_EQ(merged.runs(), 9);
+  EXPECT_EQ(merged.positionRmse(), all.positionRmse());
+  EXPECT_EQ(merged.headingRmse(), all.headingRmse());
+  EXPECT_EQ(merged.poseNees(), all.poseNees());
+  EXPECT_EQ(merged.landmarkRmse(), all.landmarkRmse());
+  EXPECT_EQ(merged.landmarkNees(), all.landmarkNees());
+  const auto s1 = merged.summary(), s2 = all.summary();
+  EXPECT_EQ(s1.robot_position_rmse_m, s2.robot_position_rmse_m);
+  EXPECT_EQ(s1.landmark_position_nees, s2.landmark_position_nees);
+
+  auto bad = a.toJson();
+  bad["landmark_runs"].erase(0);
+  EXPECT_THROW(eval::MonteCarloAccumulator::fromJson(bad), std::invalid_argument);
+  eval::MonteCarloAccumulator shorter;
+  shorter.add(randomRun(rng, 39));
+  EXPECT_THROW(merged.merge(shorter), std::invalid_argument);
+}
+
+TEST(Shards, ParseAndTileTheRunsInOrder) {
+  EXPECT_EQ(replay::parseShard("3/8").index, 3);
+  EXPECT_EQ(replay::parseShard("3/8").count, 8);
+  for (const char* bad : {"0/4", "5/4", "1/0", "2", "a/b", "1/4x", "/4", "-1/4", "1/-4"})
+    EXPECT_THROW(replay::parseShard(bad), std::invalid_argument) << bad;
+  for (int m : {1, 5, 7, 50, 1000})
+    for (int n : {1, 2, 3, 7, 16}) {
+      int next = 0;
+      for (int k = 1; k <= n; ++k) {
+        const auto [first, last] = replay::shardRuns(m, {k, n});
+        EXPECT_EQ(first, next) << m << " " << k << "/" << n;
+        EXPECT_LE(last - first, (m + n - 1) / n);
+        EXPECT_GE(last - first, m / n);
+        next = last;
+      }
+      EXPECT_EQ(next, m);
+    }
+}
+
+nlohmann::json withoutMeasuredTimes(nlohmann::json j) {
+  j.erase("wall_time_s");
+  j.erase("threads");
+  for (auto& f : j["filters"]) {
+    f.erase("cpu_time_s");
+    f.erase("cpu_time_per_run_s");
+  }
+  return j;
+}
+
+// The table without its heading (wall time) and CPU line: what must match exactly.
+std::string tableBody(const std::string& out) {
+  std::istringstream in(out);
+  std::string line, body;
+  while (std::getline(in, line))
+    if (line.rfind("Robot", 0) == 0 || line.rfind("Landmark", 0) == 0 ||
+        line.rfind("Outliers", 0) == 0 || line.rfind("Numerical", 0) == 0)
+      body += line + "\n";
+  return body;
+}
+
+TEST(ShardedMonteCarlo, MergedPartialsPrintExactlyTheUnshardedStudy) {
+  TempDir dir;
+  const std::string base = appPath("ocslam-montecarlo") +
+                           " --scenario table1 --loops 1 --runs 7 --seed 11 "
+                           "--filters std-ekf,oc-ekf,oc-ukf --threads 1";
+  const auto whole =
+      run(base + " --json " + (dir / "whole.json") + " --csv-dir " + (dir / "whole"));
+  ASSERT_EQ(whole.status, 0) << whole.output;
+  std::string partials;
+  for (int k = 1; k <= 3; ++k) {
+    const std::string p = dir / ("part" + std::to_string(k) + ".json");
+    const auto r = run(base + " -q --shard " + std::to_string(k) + "/3 --partial " + p);
+    ASSERT_EQ(r.status, 0) << r.output;
+    partials = p + " " + partials;  // merge order does not matter
+  }
+  const auto merged = run(appPath("ocslam-table") + " --merge " + partials + " --json " +
+                          (dir / "merged.json") + " --csv-dir " + (dir / "merged"));
+  ASSERT_EQ(merged.status, 0) << merged.output;
+
+  const auto jw = nlohmann::json::parse(testing::readFile(dir / "whole.json"));
+  const auto jm = nlohmann::json::parse(testing::readFile(dir / "merged.json"));
+  EXPECT_EQ(withoutMeasuredTimes(jw), withoutMeasuredTimes(jm));  // every number, bit for bit
+  EXPECT_EQ(jm["runs"], 7);
+  ASSERT_FALSE(tableBody(whole.output).empty());
+  EXPECT_EQ(tableBody(whole.output), tableBody(merged.output));
+  for (const char* e : {"std-ekf", "oc-ekf", "oc-ukf"}) {
+    const std::string f = std::string("/") + e + "_curves.csv";
+    EXPECT_EQ(testing::readFile(dir / ("whole" + f)), testing::readFile(dir / ("merged" + f))) << e;
+  }
+
+  // Overlapping, incomplete and foreign partials are refused with the file named.
+  const std::string p1 = dir / "part1.json", p2 = dir / "part2.json", p3 = dir / "part3.json";
+  auto r = run(appPath("ocslam-table") + " --merge " + p1 + " " + p2 + " " + p2 + " " + p3);
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.output.find("covered twice"), std::string::npos) << r.output;
+  r = run(appPath("ocslam-table") + " --merge " + p1 + " " + p3);
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.output.find("missing"), std::string::npos) << r.output;
+  const auto other = run(appPath("ocslam-montecarlo") +
+                         " -q --scenario table1 --loops 1 --runs 7 --seed 12 "
+                         "--filters std-ekf,oc-ekf,oc-ukf --shard 2/3 --partial " +
+                         (dir / "other.json"));
+  ASSERT_EQ(other.status, 0) << other.output;
+  r = run(appPath("ocslam-table") + " --merge " + p1 + " " + (dir / "other.json") + " " + p3);
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.output.find("same study"), std::string::npos) << r.output;
+  r = run(appPath("ocslam-table") + " " + p1);  // a partial is not a result
+  EXPECT_EQ(r.status, 2);
+  r = run(base + " --shard 4/3 --partial " + (dir / "x.json"));
+  EXPECT_EQ(r.status, 2);
+  r = run(base + " --shard 1/3");  // nowhere to write the partial
+  EXPECT_EQ(r.status, 2);
+}
+
+TEST(TumTrajectory, YawQuaternionRoundTrips) {
+  for (int i = -400; i <= 400; ++i) {
+    const double phi = i * core::kPi / 400.0 * 1.5;  // beyond +-pi too
+    const Eigen::Vector2d q = io::yawQuaternion(phi);
+    EXPECT_NEAR(q.norm(), 1.0, 1e-15);
+    EXPECT_GE(q(1), 0.0);
+    EXPECT_NEAR(core::wrapAngle(io::quaternionYaw(q(0), q(1)) - phi), 0.0, 1e-14) << phi;
+    EXPECT_NEAR(core::wrapAngle(io::quaternionYaw(-q(0), -q(1)) - phi), 0.0, 1e-14);  // -q
+  }
+  // A quarter turn: (qz, qw) = (sin 45, cos 45).
+  EXPECT_NEAR(io::yawQuaternion(core::kPi / 2)(0), std::sqrt(0.5), 2e-16);
+}
+
+TEST(TumTrajectory, ReplayWritesTumAndPose2dThatReadBack) {
+  TempDir dir;
+  sim::CircleScenario sc;
+  sc.loops = 1;
+  const std::string in = dir / "small.clog";
+  io::writeCornerLog(sim::simulate(sc, 4), in);
+  const auto r = run(appPath("ocslam-replay") + " -q --input " + in +
+                     " --filters oc-ekf --out-dir " + (dir / "csv") + " --tum " + (dir / "tum"));
+  ASSERT_EQ(r.status, 0) << r.output;
+  const auto tum = io::readTum(dir / "tum/oc-ekf.tum");
+  const auto ref = io::readTum(dir / "tum/reference.tum");
+  ASSERT_EQ(tum.size(), 252u);
+  ASSERT_EQ(ref.size(), 252u);
+  // Against the CSV of the same run: same times, positions and (through the quaternion) yaws.
+  std::istringstream csv(testing::readFile(dir / "csv/oc-ekf.csv"));
+  std::string line;
+  std::getline(csv, line);
+  for (std::size_t k = 0; k < tum.size(); ++k) {
+    ASSERT_TRUE(std::getline(csv, line));
+    std::vector<double> v;
+    std::stringstream ss(line);
+    std::string cell;
+    while (std::getline(ss, cell, ',')) v.push_back(std::stod(cell));
+    EXPECT_EQ(tum[k].t, v[1]);
+    EXPECT_EQ(tum[k].x(0), v[2]);
+    EXPECT_EQ(tum[k].x(1), v[3]);
+    EXPECT_NEAR(core::wrapAngle(tum[k].x(2) - v[4]), 0.0, 1e-14);
+    EXPECT_NEAR(core::wrapAngle(ref[k].x(2) - v[13]), 0.0, 1e-14);  // ref_phi
+  }
+  // pose2d: t x y phi and the full symmetric covariance.
+  std::istringstream p2(testing::readFile(dir / "tum/oc-ekf.pose2d"));
+  std::getline(p2, line);
+  EXPECT_EQ(line[0], '#');
+  std::getline(p2, line);
+  std::istringstream ps(line);
+  std::vector<double> v((std::istream_iterator<double>(ps)), std::istream_iterator<double>());
+  ASSERT_EQ(v.size(), 13u);
+  EXPECT_EQ(v[5], v[7]);   // P_xy = P_yx
+  EXPECT_EQ(v[6], v[10]);  // P_xphi = P_phix
+  EXPECT_GT(v[4], 0.0);
+  EXPECT_TRUE(std::filesystem::exists(dir / "csv/oc-ekf_landmarks.csv"));
+  EXPECT_TRUE(std::filesystem::exists(dir / "csv/reference_landmarks.csv"));
+}
+
+nlohmann::json replayResult(const std::string& input, double rmse_ekf, double rmse_ukf,
+                            bool ukf_scored = true) {
+  nlohmann::json j = {{"input", input}, {"reference", "map"}, {"filters", nlohmann::json::array()}};
+  j["filters"].push_back({{"name", "std-ekf"},
+                          {"robot_position_rmse_m", rmse_ekf},
+                          {"robot_pose_nees", 2 * rmse_ekf},
+                          {"cpu_time_s", 1.0}});
+  j["filters"].push_back(
+      {{"name", "oc-ukf"},
+       {"robot_position_rmse_m", ukf_scored ? nlohmann::json(rmse_ukf) : nlohmann::json()},
+       {"cpu_time_s", 2.0}});
+  return j;
+}
+
+TEST(ResultTable, MeanAndSampleStdOverRunsPerDatasetAndEstimator) {
+  const std::vector<std::pair<std::string, nlohmann::json>> results = {
+      {"a.json", replayResult("/data/vp/victoria_park.txt", 1.0, 0.5)},
+      {"b.json", replayResult("/data/vp/victoria_park.txt", 2.0, 0.7, false)},
+      {"c.json", replayResult("/data/vp/victoria_park.txt", 4.0, 0.9)},
+      {"d.json", replayResult("/data/intel/", 3.0, 0.25)},
+  };
+  const eval::ResultTable t = eval::aggregateResults(results);
+  ASSERT_EQ(t.rows.size(), 4u);
+  EXPECT_EQ(t.rows[0].dataset, "victoria_park.txt");
+  EXPECT_EQ(t.rows[0].estimator, "std-ekf");
+  EXPECT_EQ(t.rows[0].runs, 3);
+  const eval::MetricStats& s = t.rows[0].metrics[0];  // position RMSE of 1, 2, 4
+  EXPECT_EQ(s.n, 3);
+  EXPECT_DOUBLE_EQ(s.mean, 7.0 / 3);
+  EXPECT_NEAR(s.std, std::sqrt((16.0 / 9 + 1.0 / 9 + 25.0 / 9) / 2), 1e-15);
+  const eval::MetricStats& u = t.rows[1].metrics[0];  // oc-ukf: b unscored (null) is left out
+  EXPECT_EQ(t.rows[1].runs, 3);
+  EXPECT_EQ(u.n, 2);
+  EXPECT_DOUBLE_EQ(u.mean, 0.7);
+  EXPECT_EQ(t.rows[1].metrics[1].n, 0);   // heading never given
+  EXPECT_EQ(t.rows[2].dataset, "intel");  // a folder input: its name
+  EXPECT_EQ(t.rows[2].metrics[0].n, 1);
+
+  const std::string md = eval::formatMarkdown(t);
+  EXPECT_NE(md.find("| victoria_park.txt | map | std-ekf | 3 | 2.3333 ± 1.5275 |"),
+            std::string::npos)
+      << md;
+  EXPECT_NE(md.find("| intel | map | std-ekf | 1 | 3.0000 |"), std::string::npos) << md;
+  const std::string csv = eval::formatCsv(t);
+  EXPECT_EQ(
+      csv.substr(0, csv.find('\n')),
+      "dataset,reference,estimator,runs,robot_position_rmse_m_mean,robot_position_rmse_m_std,"
+      "robot_heading_rmse_rad_mean,robot_heading_rmse_rad_std,robot_pose_nees_mean,"
+      "robot_pose_nees_std,landmark_position_rmse_m_mean,landmark_position_rmse_m_std,"
+      "landmark_position_nees_mean,landmark_position_nees_std,cpu_time_s_mean,cpu_time_s_std");
+  const std::string tex = eval::formatLatex(t);
+  EXPECT_NE(tex.find("victoria\\_park.txt & map & std-ekf & 3 & $2.3333 \\pm 1.5275$"),
+            std::string::npos)
+      << tex;
+  const nlohmann::json j = eval::toJson(t);
+  EXPECT_EQ(j["rows"][1]["robot_position_rmse_m"]["n"], 2);
+  EXPECT_TRUE(j["rows"][2]["robot_position_rmse_m"]["std"].is_null());
+
+  EXPECT_THROW(eval::aggregateResults({{"x.json", nlohmann::json{{"foo", 1}}}}), io::InputError);
+}
+
+TEST(ResultTable, AppReadsReplayAndMonteCarloResultsAndReportsBadFiles) {
+  TempDir dir;
+  testing::writeFile(dir / "a.json", replayResult("vp.txt", 1.0, 0.5).dump());
+  testing::writeFile(dir / "b.json", replayResult("vp.txt", 3.0, 0.5).dump());
+  const auto mc =
+      run(appPath("ocslam-montecarlo") +
+          " -q --loops 1 --runs 2 --filters std-ekf --threads 1 --json " + (dir / "mc.json"));
+  ASSERT_EQ(mc.status, 0) << mc.output;
+  auto r = run(appPath("ocslam-table") + " " + (dir / "a.json") + " " + (dir / "b.json") + " " +
+               (dir / "mc.json") + " --format csv --out " + (dir / "t.csv"));
+  ASSERT_EQ(r.status, 0) << r.output;
+  const std::string csv = testing::readFile(dir / "t.csv");
+  EXPECT_NE(csv.find("vp.txt,map,std-ekf,2,2,1.4142135623730951,"), std::string::npos) << csv;
+  EXPECT_NE(csv.find("table1,truth,std-ekf,1,"), std::string::npos) << csv;
+  for (const char* f : {"markdown", "latex", "json"}) {
+    r = run(appPath("ocslam-table") + " " + (dir / "a.json") + " --format " + f);
+    EXPECT_EQ(r.status, 0) << f << r.output;
+  }
+  testing::writeFile(dir / "bad.json", "{\n  \"input\": \"x\",\n  \"filters\": [1,\n}\n");
+  r = run(appPath("ocslam-table") + " " + (dir / "a.json") + " " + (dir / "bad.json") + " --out " +
+          (dir / "t2.csv"));
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.output.find(dir / "bad.json:4:"), std::string::npos) << r.output;
+  EXPECT_FALSE(std::filesystem::exists(dir / "t2.csv"));
+  r = run(appPath("ocslam-table") + " " + (dir / "a.json") + " --format xml");
+  EXPECT_EQ(r.status, 2);
+  r = run(appPath("ocslam-table") + " " + (dir / "a.json") + " --out " + (dir / "a.json"));
+  EXPECT_NE(r.status, 0);  // never overwrites an input
+}
+
+std::vector<std::string> pngs(const std::string& dir) {
+  std::vector<std::string> out;
+  if (!std::filesystem::exists(dir)) return out;
+  for (const auto& e : std::filesystem::directory_iterator(dir))
+    if (e.path().extension() == ".png" && std::filesystem::file_size(e.path()) > 1000)
+      out.push_back(e.path().filename().string());
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+TEST(Plots, ScriptsDrawEveryFigureOfATinyResult) {
+  if (app::plotPython().empty()) GTEST_SKIP() << "no python3 with matplotlib";
+  TempDir dir;
+  sim::CircleScenario sc;
+  sc.loops = 1;
+  const std::string in = dir / "small.clog";
+  io::writeCornerLog(sim::simulate(sc, 4), in);
+  auto r = run(appPath("ocslam-replay") + " -q --input " + in + " --filters std-ekf --plot " +
+               (dir / "replay"));
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_EQ(pngs(dir / "replay"),
+            (std::vector<std::string>{"replay_axis_errors_std-ekf.png", "replay_nees.png",
+                                      "replay_position_error.png", "replay_trajectory.png"}));
+  r = run(appPath("ocslam-montecarlo") +
+          " -q --loops 1 --runs 2 --filters std-ekf --threads 1 --plot " + (dir / "mc"));
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_EQ(pngs(dir / "mc"),
+            (std::vector<std::string>{"mc_landmarks.png", "mc_nees.png", "mc_rmse.png"}));
+  // The script reports a bad CSV with file and line (exit 2 from the script -> 1 from the app).
+  testing::writeFile(dir / "replay/std-ekf.csv", "step,t,x\n0,zero,1\n");
+  r = run(app::plotPython() + " " + testing::sourceDir() + "/tools/plot_ocslam.py replay --csv " +
+          (dir / "replay") + " --out " + (dir / "o") + " std-ekf");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.output.find("std-ekf.csv:2:"), std::string::npos) << r.output;
+}
+
+TEST(Plots, MissingToolsAreANoteAndAFailingScriptIsAFailure) {
+  TempDir dir;
+  sim::CircleScenario sc;
+  sc.loops = 1;
+  const std::string in = dir / "small.clog";
+  io::writeCornerLog(sim::simulate(sc, 4), in);
+  const std::string cmd = appPath("ocslam-replay") + " -q --input " + in +
+                          " --filters std-ekf --json " + (dir / "r.json") + " --plot " +
+                          (dir / "p");
+  std::filesystem::create_directories(dir / "empty");
+  auto r = run("OCSLAM_TOOLS_DIR=" + (dir / "empty") + " " + cmd);
+  EXPECT_EQ(r.status, 0) << r.output;
+  EXPECT_NE(r.output.find("note: no plots"), std::string::npos) << r.output;
+  EXPECT_TRUE(std::filesystem::exists(dir / "r.json"));
+  if (app::plotPython().empty()) GTEST_SKIP() << "no python3 with matplotlib";
+  std::filesystem::create_directories(dir / "failing");
+  testing::writeFile(dir / "failing/plot_ocslam.py", "import sys\nsys.exit(3)\n");
+  std::filesystem::remove(dir / "r.json");
+  r = run("OCSLAM_TOOLS_DIR=" + (dir / "failing") + " " + cmd);
+  EXPECT_EQ(r.status, 1) << r.output;
+  EXPECT_NE(r.output.find("plotting failed"), std::string::npos) << r.output;
+  EXPECT_TRUE(std::filesystem::exists(dir / "r.json"));  // the results are still written
+}
+
+}  // namespace
+}  // namespace ocslam
