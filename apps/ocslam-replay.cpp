@@ -187,9 +187,13 @@ int main(int argc, char** argv) {
       if (scored) replay::writeReferenceTum(tum_dir, rec, reference);
     }
     if (!plot_dir.empty()) {
-      std::vector<std::string> args = {"replay", "--csv",       out_dir,
-                                       "--out",  plot_dir,      "--title",
-                                       title,    "--reference", scored ? reference.kind : "none"};
+      std::string plot_title = "Replay of " + std::filesystem::path(input).filename().string();
+      if (scored) plot_title += " vs " + reference.kind;
+      std::vector<std::string> args = {"replay",   "--csv",       out_dir,
+                                       "--out",    plot_dir,      "--title",
+                                       plot_title, "--reference", scored ? reference.kind : "none"};
+      if (fmt == io::DatasetFormat::kVictoriaIsam)  // its t is the step index (docs/formats.md)
+        args.insert(args.end(), {"--time-label", "pose index (the graph has no times)"});
       for (const auto& run : runs) args.push_back(run.report.name);
       return app::runPlotScript(app::toolsDir(), args);
     }

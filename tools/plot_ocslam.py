@@ -30,6 +30,7 @@ import sys
 
 # The estimators in the order of the paper's tables; others follow alphabetically.
 ORDER = ["ideal-ekf", "std-ekf", "fej-ekf", "oc-ekf", "std-ukf", "oc-ukf", "full-ukf"]
+REFERENCE_NAMES = {"map": "MAP reference", "truth": "truth", "gps": "GPS"}
 
 
 def _gamma_p(a, x):
@@ -220,6 +221,7 @@ def plot_replay(args):
     first = data[names[0]]
     scored = "ref_x" in first
     kind = args.reference
+    ref_name = REFERENCE_NAMES.get(kind, kind or "reference")
     heading = scored and kind not in ("gps",)
 
     def lm(path):
@@ -235,7 +237,7 @@ def plot_replay(args):
         if kind == "gps":
             ax.plot(rx, ry, ".", color="0.45", markersize=2, label="GPS fixes (reference)")
         else:
-            ax.plot(rx, ry, color="k", linewidth=1.6, label=f"reference ({kind or 'ref'})")
+            ax.plot(rx, ry, color="k", linewidth=1.6, label=ref_name)
     if ref_lm and ref_lm["x"]:
         ax.plot(ref_lm["x"], ref_lm["y"], "k+", markersize=7, label="reference landmarks")
     for i, n in enumerate(names):
@@ -258,11 +260,11 @@ def plot_replay(args):
     fig, ax = plt.subplots(figsize=(8, 4))
     for i, n in enumerate(names):
         d = data[n]
-        pts = [(t, math.sqrt(e)) for t, e in zip(d["t"], d["position_sq_error"]) if e is not None]
-        ax.plot([p[0] for p in pts], [p[1] for p in pts], label=n, **_style(i))
+        err = [math.sqrt(e) if e is not None else math.nan for e in d["position_sq_error"]]
+        ax.plot(d["t"], err, label=n, **_style(i))  # NaN: a gap in the reference (GPS)
     ax.set_xlabel(args.time_label)
     ax.set_ylabel("robot position error (m)")
-    ax.set_title(f"{title}: position error against the {kind or 'reference'}")
+    ax.set_title(f"{title}: position error against {ref_name}")
     _legend(ax)
     _save(fig, args.out, "replay_position_error.png")
     plt.close(fig)
@@ -272,15 +274,15 @@ def plot_replay(args):
         fig, ax = plt.subplots(figsize=(8, 4))
         for i, n in enumerate(names):
             d = data[n]
-            pts = [(t, e) for t, e in zip(d["t"], d["pose_nees"]) if e is not None]
-            ax.plot([p[0] for p in pts], [max(p[1], 1e-6) for p in pts], label=n, **_style(i))
+            nees = [max(e, 1e-6) if e is not None else math.nan for e in d["pose_nees"]]
+            ax.plot(d["t"], nees, label=n, **_style(i))
         t = first["t"]
         ax.fill_between([t[0], t[-1]], lo, hi, color="0.6", alpha=0.3,
                         label="95% band, chi-square(3)")
         ax.set_yscale("log")
         ax.set_xlabel(args.time_label)
         ax.set_ylabel("robot pose NEES (3-dof)")
-        ax.set_title(f"{title}: robot pose NEES against the {kind or 'reference'}")
+        ax.set_title(f"{title}: robot pose NEES against {ref_name}")
         _legend(ax)
         _save(fig, args.out, "replay_nees.png")
         plt.close(fig)
@@ -296,12 +298,13 @@ def plot_replay(args):
             t, e, s = [], [], []
             for k in range(len(d["t"])):
                 r = d[rc][k]
-                if r is None:
+                t.append(d["t"][k])
+                s.append(3 * math.sqrt(max(d[pc][k], 0.0)))  # the estimate's own, every step
+                if r is None:  # a gap in the reference (GPS): break the error line
+                    e.append(math.nan)
                     continue
                 err = r - d[ec][k]
-                t.append(d["t"][k])
                 e.append(_wrap(err) if label == "heading" else err)
-                s.append(3 * math.sqrt(max(d[pc][k], 0.0)))
             a.plot(t, e, color="C0", linewidth=0.9, label="error (reference - estimate)")
             a.plot(t, s, color="C3", linewidth=0.8, linestyle="--", label="+/- 3 sigma")
             a.plot(t, [-v for v in s], color="C3", linewidth=0.8, linestyle="--")
