@@ -184,7 +184,9 @@ int main(int argc, char** argv) {
     }
     if (!tum_dir.empty()) {
       for (const auto& run : runs) replay::writeTrajectoryTum(tum_dir, run);
-      if (scored) replay::writeReferenceTum(tum_dir, rec, reference);
+      if (scored && !replay::writeReferenceTum(tum_dir, rec, reference))
+        spdlog::info("--tum: the {} reference has no headings, so no reference.tum",
+                     reference.kind);
     }
     if (!plot_dir.empty()) {
       std::string plot_title = "Replay of " + std::filesystem::path(input).filename().string();
