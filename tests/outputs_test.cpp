@@ -205,6 +205,28 @@ TEST(ShardedMonteCarlo, MergedPartialsPrintExactlyTheUnshardedStudy) {
   r = run(appPath("ocslam-table") + " --merge " + p1 + " " + (dir / "other.json") + " " + p3);
   EXPECT_EQ(r.status, 2);
   EXPECT_NE(r.output.find("same study"), std::string::npos) << r.output;
+  // Damaged partials: a field of the wrong type, a truncated file.
+  auto damaged = nlohmann::json::parse(testing::readFile(p2));
+  damaged["study"]["runs"] = "seven";
+  testing::writeFile(dir / "damaged.json", damaged.dump());
+  r = run(appPath("ocslam-table") + " --merge " + p1 + " " + (dir / "damaged.json") + " " + p3);
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_NE(r.output.find("damaged.json: expected study.runs"), std::string::npos) << r.output;
+  damaged = nlohmann::json::parse(testing::readFile(p2));
+  damaged["filters"][0]["accumulator"]["sums"]["pose_nees"][3] = {"x"};
+  testing::writeFile(dir / "damaged.json", damaged.dump());
+  r = run(appPath("ocslam-table") + " --merge " + p1 + " " + (dir / "damaged.json") + " " + p3);
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_NE(r.output.find("sums.pose_nees[3]"), std::string::npos) << r.output;
+  damaged["version"] = "1";
+  testing::writeFile(dir / "damaged.json", damaged.dump());
+  r = run(appPath("ocslam-table") + " --merge " + p1 + " " + (dir / "damaged.json") + " " + p3);
+  EXPECT_EQ(r.status, 2) << r.output;
+  const std::string text = testing::readFile(p2);
+  testing::writeFile(dir / "damaged.json", text.substr(0, text.size() / 2));
+  r = run(appPath("ocslam-table") + " --merge " + p1 + " " + (dir / "damaged.json") + " " + p3);
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_NE(r.output.find("damaged.json:1: expected JSON"), std::string::npos) << r.output;
   r = run(appPath("ocslam-table") + " " + p1);  // a partial is not a result
   EXPECT_EQ(r.status, 2);
   r = run(base + " --shard 4/3 --partial " + (dir / "x.json"));

@@ -56,9 +56,8 @@ T field(const nlohmann::json& j, const char* key, const std::string& path,
   }
 }
 
-Partial loadPartial(const std::string& path) {
-  const nlohmann::json j = io::loadJsonFile(path);
-  if (!j.is_object() || j.value("format", "") != kPartialFormat)
+Partial loadPartialFields(const std::string& path, const nlohmann::json& j) {
+  if (!j.is_object() || !j.contains("format") || j["format"] != kPartialFormat)
     throw io::InputError(path, 0,
                          std::string("expected a partial result (\"format\": \"") + kPartialFormat +
                              "\", written by ocslam-montecarlo --partial)");
@@ -69,6 +68,9 @@ Partial loadPartial(const std::string& path) {
   p.study = j.contains("study") && j["study"].is_object()
                 ? j["study"]
                 : throw io::InputError(path, 0, "expected a \"study\" object");
+  if (!p.study.contains("runs") || !p.study["runs"].is_number_integer() ||
+      p.study["runs"].get<int>() < 1)
+    throw io::InputError(path, 0, "expected study.runs (the study's run count)");
   p.title = field<std::string>(j, "title", path, "a string");
   const nlohmann::json shard = field<nlohmann::json>(j, "shard", path, "an object");
   p.result.first_run = field<int>(shard, "first_run", path, "a run index");
@@ -102,6 +104,15 @@ Partial loadPartial(const std::string& path) {
   return p;
 }
 
+Partial loadPartial(const std::string& path) {
+  const nlohmann::json j = io::loadJsonFile(path);
+  try {
+    return loadPartialFields(path, j);
+  } catch (const nlohmann::json::exception& e) {  // a field of an unexpected type
+    throw io::InputError(path, 0, std::string("expected a partial result (") + e.what() + ")");
+  }
+}
+
 }  // namespace
 
 MergedStudy mergePartials(const std::vector<std::string>& paths) {
@@ -116,8 +127,7 @@ MergedStudy mergePartials(const std::vector<std::string>& paths) {
   m.study = first.study;
   m.title = first.title;
   m.partials = static_cast<int>(parts.size());
-  const int total = m.study.value("runs", -1);
-  if (total < 1) throw io::InputError(first.path, 0, "expected study.runs (the study's run count)");
+  const int total = m.study["runs"].get<int>();  // checked by loadPartial
 
   MonteCarloResult& r = m.result;
   r.runs = total;
