@@ -3,8 +3,10 @@
 # runs both: ocslam-perf (the Victoria Park, scaling and peak-memory table with ratios, every
 # figure from the same run) and ocslam-bench (Google Benchmark micro figures).
 #
-#   tools/bench.sh                 build, then ocslam-perf and ocslam-bench
+#   tools/bench.sh                 build, then ocslam-perf, the app timings and ocslam-bench
 #   tools/bench.sh --perf-only     only ocslam-perf (extra arguments after -- go to it)
+#   tools/bench.sh --apps-only     only the app timings: ocslam-map on the Victoria Park graph
+#                                  with both linear solvers, the 50-run Table I Monte Carlo
 #   tools/bench.sh --bench-only    only ocslam-bench (extra arguments after -- go to it)
 #   BUILD_DIR=dir JOBS=n           build folder (default build-bench) and parallel jobs (nproc)
 #
@@ -16,24 +18,48 @@ BUILD_DIR=${BUILD_DIR:-build-bench}
 JOBS=${JOBS:-$(nproc)}
 run_perf=1
 run_bench=1
+run_apps=1
 extra=()
 while [ $# -gt 0 ]; do
   case "$1" in
-    --perf-only) run_bench=0 ;;
-    --bench-only) run_perf=0 ;;
+    --perf-only) run_bench=0; run_apps=0 ;;
+    --bench-only) run_perf=0; run_apps=0 ;;
+    --apps-only) run_perf=0; run_bench=0 ;;
     --) shift; extra=("$@"); break ;;
-    -h|--help) sed -n '2,12p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
+    -h|--help) sed -n '2,15p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
     *) echo "bench.sh: unknown argument '$1' (see --help)" >&2; exit 2 ;;
   esac
   shift
 done
 
 cmake -S . -B "$BUILD_DIR" -DCMAKE_BUILD_TYPE=Release -DOCSLAM_BUILD_BENCHMARKS=ON >/dev/null
-cmake --build "$BUILD_DIR" -j "$JOBS" --target ocslam-perf ocslam-bench
+cmake --build "$BUILD_DIR" -j "$JOBS" --target ocslam-perf ocslam-bench ocslam-map \
+  ocslam-montecarlo
+datasets=${OCSLAM_DATASETS:-$(pwd)/../shared/datasets}
 
 echo "== machine: $(nproc) processors; $(lscpu | sed -n 's/^Model name: *//p')"
 if [ "$run_perf" = 1 ]; then
   "$BUILD_DIR/bench/ocslam-perf" "${extra[@]}"
+fi
+if [ "$run_apps" = 1 ]; then
+  # Whole-command wall time (bash's clock) beside the apps' own figures.
+  graph=$datasets/victoria_park_isam/victoria_park.txt
+  if [ -f "$graph" ]; then
+    for solver in sparse-normal-cholesky sparse-schur; do
+      echo "== batch MAP, Victoria Park graph, --solver $solver (init oc-ekf)"
+      start=$(date +%s.%N)
+      "$BUILD_DIR/apps/ocslam-map" --input "$graph" --solver "$solver" -q |
+        grep -E '^(iterations|final cost|normalised chi2|wall time)'
+      echo "   command wall $(awk -v a="$start" -v b="$(date +%s.%N)" 'BEGIN { printf "%.2f", b - a }') s"
+    done
+  else
+    echo "== batch MAP: $graph not found, skipped"
+  fi
+  echo "== Monte Carlo Table I, 50 runs, all estimators, --threads 2"
+  start=$(date +%s.%N)
+  "$BUILD_DIR/apps/ocslam-montecarlo" --scenario table1 --runs 50 --seed 1 --threads 2 -q |
+    grep -E 'CPU|wall|RMSE|NEES' || true
+  echo "   command wall $(awk -v a="$start" -v b="$(date +%s.%N)" 'BEGIN { printf "%.2f", b - a }') s"
 fi
 if [ "$run_bench" = 1 ]; then
   "$BUILD_DIR/bench/ocslam-bench" --benchmark_min_time=0.2 "${extra[@]}"
