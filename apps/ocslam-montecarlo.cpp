@@ -1,4 +1,4 @@
-// ocslam-montecarlo: the paper's Monte-Carlo simulations (Table I): M runs of a simulated
+// ocslam-montecarlo: the paper's Monte-Carlo simulations (Tables I and II): M runs of a simulated
 // scenario, every estimator on the same data of each run, multi-threaded and deterministic for
 // a seed whatever the thread count.
 
@@ -55,8 +55,9 @@ int main(int argc, char** argv) {
         "Options");
     desc.add_options()("help,h", "print this help")(
         "scenario", po::value(&scenario)->default_value("table1"),
-        "table1 (Section VII-A: circle, 20 landmarks, range-bearing) or indoor (Section VIII-A "
-        "shape)")("runs,m", po::value(&mc.runs)->default_value(50), "number of runs")(
+        "table1 (Section VII-A: circle, 20 landmarks, range-bearing), table2 (Section VII-B: "
+        "the same circle, bearing-only) or indoor (Section VIII-A shape)")(
+        "runs,m", po::value(&mc.runs)->default_value(50), "number of runs")(
         "seed,s", po::value(&mc.seed)->default_value(1),
         "study seed (run i uses a seed derived "
         "from it and i)")("map-seed", po::value(&map_seed)->default_value(1),
@@ -88,6 +89,12 @@ int main(int argc, char** argv) {
       if (loops > 0) sc.loops = loops;
       simulate_run = [sc](std::uint64_t s) { return sim::simulate(sc, s); };
       title = "Range-and-bearing SLAM (Table I scenario)";
+    } else if (scenario == "table2") {
+      sim::CircleScenario sc = sim::table2Scenario();
+      sc.map_seed = map_seed;
+      if (loops > 0) sc.loops = loops;
+      simulate_run = [sc](std::uint64_t s) { return sim::simulate(sc, s); };
+      title = "Bearing-only SLAM (Table II scenario)";
     } else if (scenario == "indoor") {
       sim::IndoorScenario sc;
       sc.map_seed = map_seed;
@@ -95,7 +102,8 @@ int main(int argc, char** argv) {
       simulate_run = [sc](std::uint64_t s) { return sim::simulate(sc, s); };
       title = "Indoor corridor (Section VIII-A shape)";
     } else {
-      throw app::UsageError("unknown --scenario '" + scenario + "' (expected table1 or indoor)");
+      throw app::UsageError("unknown --scenario '" + scenario +
+                            "' (expected table1, table2 or indoor)");
     }
     const auto names = estimators::parseEstimatorList(filters, true);
     if (!csv_dir.empty()) std::filesystem::create_directories(csv_dir);

@@ -335,9 +335,8 @@ UpdateLinearization ConstantSizeUkf::linearizeUpdate(int slot, const core::Obser
 }
 
 InitializationLinearization ConstantSizeUkf::linearizeInitialization(const core::Observation& obs) {
-  if (!measurement_->invertible())
-    throw std::logic_error(name() + ": the measurement model cannot initialise a landmark");
-  if (measurement_->dim() != 2)  // an invertible model of the plane measures two numbers
+  const models::MeasurementModel& model = initializationModel();  // range-bearing if delayed
+  if (model.dim() != 2)  // an invertible model of the plane measures two numbers
     throw std::logic_error(name() + ": an initialising measurement must be 2-D");
   using T = Sigma<5>;
   constexpr int m = 2;
@@ -352,7 +351,7 @@ InitializationLinearization ConstantSizeUkf::linearizeInitialization(const core:
   if (drawSigmaPoints(mean, Pxx, w, &X) > 0) ++counters_.cholesky_jitters;
   T::OutPoints<2> Y;
   for (int i = 0; i < X.cols(); ++i)
-    Y.col(i) = measurement_->inverse(X.col(i).head<3>(), X.col(i).tail<m>());  // (42)
+    Y.col(i) = model.inverse(X.col(i).head<3>(), X.col(i).tail<m>());  // (42)
   T::OutVec<2> y_bar;
   T::OutCov<2> Pyy;
   T::OutCross<2> Pyx;

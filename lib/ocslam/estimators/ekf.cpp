@@ -159,15 +159,14 @@ UpdateLinearization Ekf::linearizeUpdate(int slot, const core::Observation& obs)
 }
 
 InitializationLinearization Ekf::linearizeInitialization(const core::Observation& obs) {
-  if (!measurement_->invertible())
-    throw std::logic_error(name() + ": the measurement model cannot initialise a landmark");
+  const models::MeasurementModel& model = initializationModel();  // range-bearing if delayed
   const core::Pose2 x = state_.robot();
   InitializationLinearization lin;
-  lin.p_L = measurement_->inverse(x, obs.z);  // (42) at the current estimate
+  lin.p_L = model.inverse(x, obs.z);  // (42) at the current estimate
   double phi = 0;
   Eigen::Vector2d dp;
   measurementPoint(-1, obs.landmark_id, lin.p_L, &phi, &dp);
-  measurement_->jacobians(phi, dp, &lin.H_R, &lin.H_L);
+  model.jacobians(phi, dp, &lin.H_R, &lin.H_L);
   const Eigen::Matrix2d H_L_inv = Eigen::Matrix2d(lin.H_L).inverse();
   // P_Lx = -H_L^-1 H_R P_Rx, P_LL = H_L^-1 (H_R P_RR H_R^T + R) H_L^-T (docs/oc-ekf.md)
   lin.A_x = -H_L_inv * lin.H_R;

@@ -7,6 +7,7 @@
 #include <stdexcept>
 
 #include "ocslam/eval/chi_square.h"
+#include "ocslam/models/range_bearing_model.h"
 
 namespace ocslam::estimators {
 namespace {
@@ -85,6 +86,14 @@ void Estimator::reset(const core::Recording& recording) {
     throw std::invalid_argument("recording has no motion or measurement model");
   motion_ = recording.motion;
   measurement_ = recording.measurement;
+  if (measurement_->invertible()) {
+    init_model_ = measurement_;
+  } else {
+    if (measurement_->dim() != 1 || !measurement_->isAngle(0))
+      throw std::invalid_argument("delayed initialisation needs a bearing-only model, not '" +
+                                  measurement_->name() + "'");
+    init_model_ = std::make_shared<models::RangeBearingModel>();
+  }
   truth_poses_ = recording.hasTruth() ? &recording.truth : nullptr;
   truth_landmarks_ = &recording.truth_landmarks;
   if (needsTruth() && !truth_poses_)
@@ -95,9 +104,22 @@ void Estimator::reset(const core::Recording& recording) {
   step_ = 0;
   counters_ = EstimatorCounters{};
   jacobian_log_.clear();
+  delayed_ = DelayedInitializer(options_.delayed_init);
+  delayed_.reset(reserve);
   const int cap = 3 + 2 * std::max(reserve, 8);
   PHt_buffer_.resize(cap, kMaxMeasurementDim);
   W_buffer_.resize((cap + 7) / 8 * 8 + 8, kMaxMeasurementDim);
+}
+
+const core::Observation* Estimator::initializingObservation(const core::Observation& obs) {
+  if (measurement_->invertible()) return &obs;
+  if (delayed_.offer(obs, &synthetic_)) return &synthetic_;
+  ++counters_.deferred;
+  return nullptr;
+}
+
+void Estimator::advanceDelayedInitialization(const ControlVec& o, const ControlCov& Q, double dt) {
+  if (!measurement_->invertible()) delayed_.propagate(*motion_, o, Q, dt);
 }
 
 bool Estimator::passesGate(const MeasCov& S, const MeasVec& nu) {
@@ -157,6 +179,7 @@ void LandmarkFilter::reset(const core::Recording& recording) { Estimator::reset(
 
 void LandmarkFilter::propagate(const ControlVec& o, const ControlCov& Q, double dt,
                                const std::vector<int>& next_ids) {
+  advanceDelayedInitialization(o, Q, dt);
   const PropagationLinearization lin = linearizePropagation(o, Q, dt, next_ids);
   const int n = state_.dim();
   auto P = state_.cov();
@@ -193,8 +216,11 @@ ObservationOutcome LandmarkFilter::observe(const core::Observation& obs) {
   const int slot = state_.slotOf(obs.landmark_id);
   if (obs.landmark_id < 0) return ObservationOutcome::kSkipped;
   if (slot < 0) {
-    // First sight: initialise (42)-(51); the measurement is not also used as an update.
-    const InitializationLinearization lin = linearizeInitialization(obs);
+    // First sight: initialise (42)-(51); the measurement is not also used as an update. A
+    // bearing-only landmark waits in the delayed initialiser until it has parallax.
+    const core::Observation* init = initializingObservation(obs);
+    if (!init) return ObservationOutcome::kDeferred;
+    const InitializationLinearization lin = linearizeInitialization(*init);
     // (49)-(50) P_Lx = A_x P_Rx, formed in place.
     const int new_slot = state_.addLandmarkFromRobot(obs.landmark_id, lin.p_L, lin.A_x, lin.P_LL);
     ++counters_.initializations;

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "ocslam/core/recording.h"
+#include "ocslam/estimators/delayed_initializer.h"
 #include "ocslam/estimators/slam_state.h"
 
 namespace ocslam::estimators {
@@ -24,10 +25,12 @@ struct EstimatorOptions {
   bool log_jacobians = false;
   /// Landmark capacity to reserve up front (the state grows geometrically beyond it).
   int reserve_landmarks = 0;
+  /// Delayed initialisation of models that need several measurements (bearing-only).
+  DelayedInitOptions delayed_init;
 };
 
-/// What happened to one observation.
-enum class ObservationOutcome { kInitialized, kUpdated, kRejected, kSkipped };
+/// What happened to one observation (kDeferred: buffered by the delayed initialisation).
+enum class ObservationOutcome { kInitialized, kUpdated, kRejected, kSkipped, kDeferred };
 
 /// One linearisation the filter used: a propagation (Phi_R) or a measurement (H_R, H_L on the
 /// landmark in `slot`). `initialization` marks the measurement that created the landmark.
@@ -48,6 +51,7 @@ struct EstimatorCounters {
   std::int64_t initializations = 0;
   std::int64_t outliers_rejected = 0;
   std::int64_t cholesky_jitters = 0;  ///< sigma-point factorisations that needed jitter
+  std::int64_t deferred = 0;          ///< bearings buffered for a delayed initialisation
 };
 
 class Estimator {
@@ -85,11 +89,23 @@ class Estimator {
                     const MeasVec& nu);
   /// Squared Mahalanobis distance nu^T S^-1 nu and the gate decision (counts rejections).
   bool passesGate(const MeasCov& S, const MeasVec& nu);
+  /// The model of initialising observations: the recording's model if one measurement
+  /// determines a landmark, else range-bearing (the delayed initialiser's synthetic z').
+  const models::MeasurementModel& initializationModel() const { return *init_model_; }
+  /// The observation that initialises the (unmapped) landmark of `obs`: `obs` itself for an
+  /// invertible model; otherwise the delayed initialiser's synthetic range-bearing
+  /// observation once it accepts the landmark, or nullptr while it waits (counted as deferred).
+  const core::Observation* initializingObservation(const core::Observation& obs);
+  /// Advances the delayed initialiser's dead reckoning; every propagate() calls it.
+  void advanceDelayedInitialization(const ControlVec& o, const ControlCov& Q, double dt);
 
   EstimatorOptions options_;
   SlamState state_;
   models::MotionModelPtr motion_;
   models::MeasurementModelPtr measurement_;
+  models::MeasurementModelPtr init_model_;
+  DelayedInitializer delayed_;
+  core::Observation synthetic_;  ///< the delayed initialiser's last synthetic observation
   const std::vector<core::Pose2>* truth_poses_ = nullptr;
   const std::map<int, Eigen::Vector2d>* truth_landmarks_ = nullptr;
   int step_ = 0;

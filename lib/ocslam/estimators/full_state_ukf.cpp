@@ -41,6 +41,7 @@ void FullStateUkf::moments(Workspace& ws, const UnscentedWeights& w, bool cross)
 
 void FullStateUkf::propagate(const ControlVec& o, const ControlCov& Q, double dt,
                              const std::vector<int>&) {
+  advanceDelayedInitialization(o, Q, dt);
   const int n = state_.dim(), no = static_cast<int>(o.size()), N = n + no;
   const UnscentedWeights w = unscentedWeights(N);
   Workspace& ws = propagation_;
@@ -74,22 +75,26 @@ ObservationOutcome FullStateUkf::observe(const core::Observation& obs) {
     if (measurement_->isAngle(r)) angle_rows |= 1u << r;
 
   if (slot < 0) {
-    if (!measurement_->invertible())
-      throw std::logic_error("full-ukf: the measurement model cannot initialise a landmark");
+    // A bearing-only landmark waits in the delayed initialiser until it has parallax; it is
+    // then initialised from the synthetic range-bearing z' like a range-bearing landmark.
+    const core::Observation* init = initializingObservation(obs);
+    if (!init) return ObservationOutcome::kDeferred;
+    const models::MeasurementModel& model = initializationModel();
+    const int mi = model.dim();
     // Initialisation over [x; z]: the regression points are [x; g(x_R, z)].
-    const int N = n + m;
+    const int N = n + mi;
     const UnscentedWeights w = unscentedWeights(N);
     Workspace& ws = propagation_;  // n + m rather than n + n_o: resized at each initialisation
     ws.mean.resize(N);
-    ws.mean << state_.mean(), obs.z;
+    ws.mean << state_.mean(), init->z;
     ws.scaled.setZero(N, N);  // (n + kappa) blkdiag(P, R)
     ws.scaled.topLeftCorner(n, n) = w.scale * state_.cov();
-    ws.scaled.bottomRightCorner(m, m) = w.scale * obs.R;
+    ws.scaled.bottomRightCorner(mi, mi) = w.scale * init->R;
     if (drawSigmaPoints(ws) > 0) ++counters_.cholesky_jitters;
     ws.Y.resize(n + 2, ws.X.cols());
     for (int i = 0; i < ws.X.cols(); ++i) {
       ws.Y.col(i).head(n) = ws.X.col(i).head(n);
-      ws.Y.col(i).tail<2>() = measurement_->inverse(ws.X.col(i).head<3>(), ws.X.col(i).tail(m));
+      ws.Y.col(i).tail<2>() = model.inverse(ws.X.col(i).head<3>(), ws.X.col(i).tail(mi));
     }
     unwrapAngleRows(1u << 2, &ws.Y);
     moments(ws, w, false);

@@ -77,6 +77,7 @@ struct World {
   int decimals = -1;
   double start_sigma_xy = 0.0, start_sigma_phi = 0.0;
   bool noise = true;
+  bool bearing_only = false;  ///< bearing-only sensor (range_sigma unused)
 };
 
 core::Recording generate(const World& world, std::uint64_t seed) {
@@ -85,7 +86,10 @@ core::Recording generate(const World& world, std::uint64_t seed) {
   const auto motion = std::make_shared<models::UnicycleModel>();
   const auto measurement = std::make_shared<models::RangeBearingModel>();
   rec.motion = motion;
-  rec.measurement = measurement;
+  if (world.bearing_only)
+    rec.measurement = std::make_shared<models::BearingOnlyModel>();
+  else
+    rec.measurement = measurement;
 
   std::mt19937_64 rng = makeEngine(seed, Stream::kNoise);
   std::normal_distribution<double> gauss(0.0, 1.0);
@@ -127,6 +131,16 @@ core::Recording generate(const World& world, std::uint64_t seed) {
       const Eigen::Vector2d& p_L = world.landmarks[id];
       const MeasVec z_true = measurement->predict(x, p_L);
       if (!world.visible(x, p_L, z_true)) continue;
+      if (world.bearing_only) {
+        core::Observation obs;
+        obs.landmark_id = static_cast<int>(id);
+        obs.z.resize(1);
+        obs.z << (world.noise ? resolution.angle(core::wrapAngle(z_true(1) + sb * gauss(rng)))
+                              : core::wrapAngle(z_true(1)));
+        obs.R = MeasCov::Constant(1, 1, sb * sb);
+        step.observations.push_back(std::move(obs));
+        continue;
+      }
       const double sr = resolution.positive(world.range_sigma(z_true(0)));
       core::Observation obs;
       obs.landmark_id = static_cast<int>(id);
@@ -366,8 +380,8 @@ std::size_t poseCount(const IndoorScenario& s) {
 core::Recording simulate(const CircleScenario& s, std::uint64_t seed) {
   validate(s);
   World world;
-  world.source = "sim:table1 loops=" + std::to_string(s.loops) +
-                 " landmarks=" + std::to_string(s.landmarks) +
+  world.source = std::string(s.bearing_only ? "sim:table2" : "sim:table1") +
+                 " loops=" + std::to_string(s.loops) + " landmarks=" + std::to_string(s.landmarks) +
                  " map_seed=" + std::to_string(s.map_seed) + " " + noiseTag(s.noise);
   world.dt = s.dt;
   world.poses = poseCount(s);
@@ -387,7 +401,18 @@ core::Recording simulate(const CircleScenario& s, std::uint64_t seed) {
   world.start_sigma_xy = s.start_sigma_xy;
   world.start_sigma_phi = s.start_sigma_phi;
   world.noise = s.noise;
+  world.bearing_only = s.bearing_only;
   return generate(world, seed);
+}
+
+CircleScenario table2Scenario() {
+  CircleScenario s;                           // Section VII-B: "the same simulation setup", with
+  s.v = 0.5;                                  // v = 0.5 m/s on the same circle (radius v/w = 10 m),
+  s.w = 0.05;                                 //
+  s.wheel_noise_fraction = 0.01;              // sigma = 1% v per wheel,
+  s.bearing_noise = 2.0 * core::kPi / 180.0;  // bearing sigma 2 deg,
+  s.bearing_only = true;                      // no range
+  return s;
 }
 
 core::Recording simulate(const IndoorScenario& s, std::uint64_t seed) {

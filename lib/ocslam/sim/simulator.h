@@ -8,7 +8,8 @@
 //     get independent N(0, sigma^2) noise and are turned back into v = (v_r + v_l)/2,
 //     w = (v_r - v_l)/a (Section VII-A), so the noise of (v, w) is uncorrelated with
 //     sv = sigma / sqrt(2), sw = sqrt(2) sigma / a (written to ODOM, Q = diag(sv^2, sw^2));
-//   * every landmark in the sensor's field of view gives one range-bearing measurement per pose,
+//   * every landmark in the sensor's field of view gives one range-bearing (or, with
+//     CircleScenario::bearing_only, one bearing) measurement per pose,
 //     z = h(x_R, p_L) + n, n ~ N(0, diag(sr^2, sb^2)), bearing wrapped to (-pi, pi]; a noisy range
 //     <= 0 (at least 9 sigma below the true range in both default scenarios) is redrawn;
 //   * pose k is at time k dt; the last pose also gets an ODOM line (the next command, measured),
@@ -62,7 +63,16 @@ struct CircleScenario {
   double start_sigma_phi = 1e-4;  ///< rad
   /// False: zero-noise recording (odometry and measurements exact; the sigmas are still written).
   bool noise = true;
+  /// True: bearing-only measurements z = atan2(r_y, r_x) + n, n ~ N(0, sb^2) (Section VII-B);
+  /// visibility is still decided by the true range. The noise stream then draws one bearing
+  /// per visible landmark (no range).
+  bool bearing_only = false;
 };
+
+/// The paper's bearing-only simulation of Section VII-B / Table II: the Table I circle and
+/// landmarks at v = 0.5 m/s (w = 0.05 rad/s, radius v/w = 10 m, 10 loops in 1258 poses),
+/// per-wheel noise 1% v, bearing-only sensor with sb = 2 deg.
+CircleScenario table2Scenario();
 
 /// The circle the discrete unicycle trajectory of a CircleScenario lies on: its poses are the
 /// vertices of a regular polygon with side v dt and exterior angle w dt inscribed in the circle

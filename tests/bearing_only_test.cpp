@@ -1,0 +1,353 @@
+// Bearing-only SLAM (Section VII-B, Table II): the bearing-only model's Jacobians, the delayed
+// initialiser's triangulation and parallax rule, and every estimator on bearing-only
+// recordings of the Table II scenario (finite PSD covariance, zero-noise truth, the OC
+// variants' 3-dim nullspace, a short Monte-Carlo consistency ranking).
+
+#include <gtest/gtest.h>
+
+#include <Eigen/Eigenvalues>
+#include <Eigen/LU>
+#include <cmath>
+
+#include "ocslam/core/angles.h"
+#include "ocslam/estimators/constant_size_ukf.h"
+#include "ocslam/estimators/delayed_initializer.h"
+#include "ocslam/estimators/ekf.h"
+#include "ocslam/estimators/estimator_factory.h"
+#include "ocslam/eval/observability.h"
+#include "ocslam/models/range_bearing_model.h"
+#include "ocslam/models/unicycle_model.h"
+#include "ocslam/replay/evaluation.h"
+#include "ocslam/replay/monte_carlo.h"
+#include "ocslam/replay/replay_engine.h"
+#include "ocslam/sim/simulator.h"
+
+namespace ocslam {
+namespace {
+
+using estimators::DelayedInitializer;
+using estimators::DelayedInitOptions;
+using estimators::Triangulation;
+
+// ---- model ---------------------------------------------------------------------------------
+
+TEST(BearingOnlyModel, JacobiansMatchCentralDifferences) {
+  const models::BearingOnlyModel model;
+  EXPECT_EQ(model.dim(), 1);
+  EXPECT_TRUE(model.isAngle(0));
+  EXPECT_FALSE(model.invertible());
+  EXPECT_THROW(model.toRelative(MeasVec::Constant(1, 0.3)), std::logic_error);
+  const double h = 1e-6;
+  for (const core::Pose2& x :
+       {core::Pose2(0.3, -1.2, 0.7), core::Pose2(-2.0, 4.0, -2.9), core::Pose2(1.0, 1.0, 3.1)}) {
+    for (const Eigen::Vector2d& p : {Eigen::Vector2d(2.5, 0.4), Eigen::Vector2d(-3.0, 3.5)}) {
+      // grad h(r) against differences of h(r)
+      const Eigen::Vector2d r = core::rotation(x(2)).transpose() * (p - x.head<2>());
+      const MeasJacRel G = model.jacobianRelative(r);
+      for (int j = 0; j < 2; ++j) {
+        Eigen::Vector2d d = Eigen::Vector2d::Zero();
+        d(j) = h;
+        const double num =
+            core::wrapAngle(model.fromRelative(r + d)(0) - model.fromRelative(r - d)(0)) / (2 * h);
+        EXPECT_NEAR(G(0, j), num, 1e-7);
+      }
+      // H_R, H_L on (x_R, p_L) against differences of predict
+      MeasJacRobot H_R;
+      MeasJacLandmark H_L;
+      model.jacobians(x(2), p - x.head<2>(), &H_R, &H_L);
+      ASSERT_EQ(H_R.rows(), 1);
+      for (int j = 0; j < 3; ++j) {
+        core::Pose2 d = core::Pose2::Zero();
+        d(j) = h;
+        const double num =
+            model.difference(model.predict(x + d, p), model.predict(x - d, p))(0) / (2 * h);
+        EXPECT_NEAR(H_R(0, j), num, 1e-7) << "H_R column " << j;
+      }
+      for (int j = 0; j < 2; ++j) {
+        Eigen::Vector2d d = Eigen::Vector2d::Zero();
+        d(j) = h;
+        const double num =
+            model.difference(model.predict(x, p + d), model.predict(x, p - d))(0) / (2 * h);
+        EXPECT_NEAR(H_L(0, j), num, 1e-7) << "H_L column " << j;
+      }
+      // The bearing of a rigid motion of the scene is unchanged: H N = 0 for the true nullspace.
+      Eigen::Matrix<double, 5, 3> N = Eigen::Matrix<double, 5, 3>::Zero();
+      N.block<2, 2>(0, 0).setIdentity();
+      N.block<2, 1>(0, 2) = core::perp(x.head<2>());
+      N(2, 2) = 1.0;
+      N.block<2, 2>(3, 0).setIdentity();
+      N.block<2, 1>(3, 2) = core::perp(p);
+      Eigen::Matrix<double, 1, 5> H;
+      H << H_R, H_L;
+      EXPECT_LT((H * N).cwiseAbs().maxCoeff(), 1e-12);
+    }
+  }
+}
+
+// ---- triangulation and the parallax rule --------------------------------------------------
+
+TEST(DelayedInitialization, TriangulationIsExactAndItsCovarianceIsFirstOrder) {
+  const Eigen::Vector2d p_L(3.0, 2.0);  // in the anchor frame
+  const core::Pose2 T(1.2, -0.3, 0.4);  // current pose in the anchor frame
+  const double z_a = std::atan2(p_L.y(), p_L.x());
+  const Eigen::Vector2d r = core::rotation(T(2)).transpose() * (p_L - T.head<2>());
+  const double z_c = std::atan2(r.y(), r.x());
+  Eigen::Matrix3d S;
+  S << 4e-4, 1e-4, 2e-5, 1e-4, 3e-4, -1e-5, 2e-5, -1e-5, 9e-4;
+  const double var_a = 1.2e-3, var_c = 0.8e-3;
+  const Triangulation tri = estimators::triangulate(z_a, var_a, T, S, z_c, var_c);
+  ASSERT_TRUE(tri.valid);
+  EXPECT_NEAR(tri.rho, r.norm(), 1e-12);
+  EXPECT_NEAR(tri.anchor_depth, p_L.norm(), 1e-12);
+  EXPECT_NEAR(tri.parallax, core::wrapAngle(T(2) + z_c - z_a), 1e-15);
+  // R' = J C J^T with J of (rho, z_c) by central differences over (t, psi, z_a, z_c).
+  auto rho = [&](const Eigen::Matrix<double, 5, 1>& u) {
+    return estimators::triangulate(u(3), var_a, core::Pose2(u.head<3>()), S, u(4), var_c).rho;
+  };
+  Eigen::Matrix<double, 5, 1> u0;
+  u0 << T, z_a, z_c;
+  Eigen::Matrix<double, 2, 5> J = Eigen::Matrix<double, 2, 5>::Zero();
+  for (int j = 0; j < 5; ++j) {
+    Eigen::Matrix<double, 5, 1> d = Eigen::Matrix<double, 5, 1>::Zero();
+    d(j) = 1e-6;
+    J(0, j) = (rho(u0 + d) - rho(u0 - d)) / 2e-6;
+  }
+  J(1, 4) = 1.0;
+  Eigen::Matrix<double, 5, 5> C = Eigen::Matrix<double, 5, 5>::Zero();
+  C.topLeftCorner<3, 3>() = S;
+  C(3, 3) = var_a;
+  C(4, 4) = var_c;
+  const Eigen::Matrix2d R = J * C * J.transpose();
+  EXPECT_LT((tri.R - R).cwiseAbs().maxCoeff(), 1e-8 * R.cwiseAbs().maxCoeff());
+  // Rays that meet behind a camera are no triangulation.
+  EXPECT_FALSE(estimators::triangulate(z_a + core::kPi, var_a, T, S, z_c, var_c).valid);
+}
+
+core::Observation bearing(int id, double b, double sb) {
+  core::Observation o;
+  o.landmark_id = id;
+  o.z = MeasVec::Constant(1, b);
+  o.R = MeasCov::Constant(1, 1, sb * sb);
+  return o;
+}
+
+// The robot drives straight past a landmark with exact odometry and bearings; the initialiser
+// defers until the parallax test passes and then gives the true range and bearing.
+TEST(DelayedInitialization, WaitsForParallaxThenGivesTheTrueRange) {
+  const models::UnicycleModel motion;
+  DelayedInitOptions opt;
+  opt.min_parallax = 0.1;
+  opt.max_relative_range_sigma = 0.05;
+  DelayedInitializer init(opt);
+  init.reset();
+  const Eigen::Vector2d p_L(6.0, 3.0);
+  const double sb = 0.01;
+  ControlVec o(2);
+  o << 0.5, 0.0;
+  const ControlCov Q = Eigen::Vector2d(1e-6, 1e-6).asDiagonal();
+  core::Pose2 x = core::Pose2::Zero();
+  int accepted_at = -1;
+  core::Observation synthetic;
+  for (int k = 0; k < 30 && accepted_at < 0; ++k) {
+    if (k > 0) {
+      init.propagate(motion, o, Q, 1.0);
+      x = motion.propagate(x, o, 1.0);
+    }
+    const Eigen::Vector2d d = p_L - x.head<2>();
+    const double z = core::wrapAngle(std::atan2(d.y(), d.x()) - x(2));
+    const double z0 = std::atan2(p_L.y(), p_L.x());
+    const bool ok = init.offer(bearing(7, z, sb), &synthetic);
+    // the rule: accept exactly when parallax and relative range sigma pass
+    const double parallax = std::abs(core::wrapAngle(x(2) + z - z0));
+    if (ok) {
+      accepted_at = k;
+      EXPECT_GE(parallax, opt.min_parallax);
+      EXPECT_LE(std::sqrt(synthetic.R(0, 0)), opt.max_relative_range_sigma * d.norm() * 1.0001);
+    } else {
+      EXPECT_EQ(init.pending(), 1) << k;
+    }
+  }
+  ASSERT_GT(accepted_at, 1);
+  EXPECT_EQ(init.pending(), 0);
+  EXPECT_EQ(synthetic.landmark_id, 7);
+  ASSERT_EQ(synthetic.z.size(), 2);
+  const Eigen::Vector2d d = p_L - x.head<2>();
+  EXPECT_NEAR(synthetic.z(0), d.norm(), 1e-9);
+  EXPECT_NEAR(synthetic.z(1), std::atan2(d.y(), d.x()), 1e-12);
+  EXPECT_GT(synthetic.R.determinant(), 0.0);
+
+  // A bearing from the anchor pose itself never triangulates; an anchor is dropped after
+  // max_window propagations.
+  opt.max_window = 3;
+  DelayedInitializer short_window(opt);
+  short_window.reset();
+  EXPECT_FALSE(short_window.offer(bearing(1, 0.5, sb), &synthetic));
+  EXPECT_FALSE(short_window.offer(bearing(1, 0.9, sb), &synthetic));
+  EXPECT_EQ(short_window.pending(), 1);
+  for (int k = 0; k < 4; ++k) short_window.propagate(motion, o, Q, 1.0);
+  EXPECT_EQ(short_window.pending(), 0);
+}
+
+// ---- every estimator on the Table II scenario ---------------------------------------------
+
+sim::CircleScenario shortTable2(int loops) {
+  sim::CircleScenario sc = sim::table2Scenario();
+  sc.loops = loops;
+  return sc;
+}
+
+TEST(Table2Scenario, IsTheTableOneCircleWithABearingSensor) {
+  const sim::CircleScenario t1, t2 = sim::table2Scenario();
+  EXPECT_NEAR(sim::trajectoryCircle(t2).radius, t2.v / t2.w, 0.01);
+  EXPECT_NEAR(t2.v / t2.w, t1.v / t1.w, 1e-12);
+  EXPECT_EQ(t2.v, 0.5);
+  EXPECT_EQ(t2.wheel_noise_fraction, 0.01);
+  EXPECT_NEAR(t2.bearing_noise, 2.0 * core::kPi / 180.0, 1e-15);
+  EXPECT_EQ(sim::poseCount(t2), 1258u);
+  const core::Recording rec = sim::simulate(shortTable2(1), 4);
+  EXPECT_EQ(rec.measurement->name(), "bearing-only");
+  int measurements = 0;
+  for (const core::Step& s : rec.steps)
+    for (const core::Observation& o : s.observations) {
+      ASSERT_EQ(o.z.size(), 1);
+      ASSERT_NEAR(o.R(0, 0), t2.bearing_noise * t2.bearing_noise, 1e-18);
+      ++measurements;
+    }
+  EXPECT_GT(measurements, 0);
+  // The map of Table I, drawn with the same numbers around this trajectory's circle (whose
+  // centre is 0.125 m further along x): the same offsets from the path and polar angles.
+  const core::Recording rec1 = sim::simulate(t1, 4);
+  const sim::Circle c1 = sim::trajectoryCircle(t1), c2 = sim::trajectoryCircle(t2);
+  ASSERT_EQ(rec1.truth_landmarks.size(), rec.truth_landmarks.size());
+  for (const auto& [id, p1] : rec1.truth_landmarks) {
+    const Eigen::Vector2d d1 = p1 - c1.centre, d2 = rec.truth_landmarks.at(id) - c2.centre;
+    EXPECT_NEAR(d2.norm() - c2.radius, d1.norm() - c1.radius, 1e-3) << id;
+    EXPECT_NEAR(core::wrapAngle(std::atan2(d2.y(), d2.x()) - std::atan2(d1.y(), d1.x())), 0.0,
+                1e-12)
+        << id;
+  }
+}
+
+class EveryEstimatorBearingOnly : public ::testing::TestWithParam<std::string> {};
+
+INSTANTIATE_TEST_SUITE_P(BearingOnly, EveryEstimatorBearingOnly,
+                         ::testing::ValuesIn(estimators::estimatorNames()), [](const auto& info) {
+                           std::string n = info.param;
+                           for (char& c : n)
+                             if (c == '-') c = '_';
+                           return n;
+                         });
+
+TEST_P(EveryEstimatorBearingOnly, CovarianceStaysFinitePositiveSemidefinite) {
+  const core::Recording rec = sim::simulate(shortTable2(2), 11);
+  auto est = estimators::makeEstimator(GetParam(), {});
+  int bad_steps = 0;
+  replay::replay(rec, *est, [&](int k, const estimators::SlamState& s) {
+    const Eigen::MatrixXd P = s.cov();
+    const bool finite = s.mean().allFinite() && P.allFinite();
+    const double scale = P.diagonal().cwiseAbs().maxCoeff();
+    const double asym = (P - P.transpose()).cwiseAbs().maxCoeff();
+    const double min_eig = Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(P).eigenvalues()(0);
+    if (!finite || asym > 1e-12 * scale || min_eig < -1e-9 * scale) {
+      if (bad_steps++ < 3)
+        ADD_FAILURE() << GetParam() << " step " << k << ": finite " << finite << ", asymmetry "
+                      << asym << ", smallest eigenvalue " << min_eig;
+    }
+  });
+  EXPECT_EQ(bad_steps, 0);
+  EXPECT_EQ(est->state().landmarkCount(), static_cast<int>(rec.landmarkCount()));
+  EXPECT_GT(est->counters().deferred, 0);
+  EXPECT_EQ(est->counters().initializations, est->state().landmarkCount());
+}
+
+TEST_P(EveryEstimatorBearingOnly, ZeroNoiseRecordingReproducesTheTruth) {
+  sim::CircleScenario sc = shortTable2(1);
+  sc.noise = false;
+  sc.wheel_noise_fraction = 1e-5;
+  sc.bearing_noise = 1e-5;
+  sc.start_sigma_xy = 1e-6;
+  sc.start_sigma_phi = 1e-7;
+  const core::Recording rec = sim::simulate(sc, 5);
+  const replay::EstimatorRun run = replay::runAndScore(rec, GetParam(), {});
+  const bool ekf = GetParam().find("ekf") != std::string::npos;
+  const double tol = ekf ? 1e-9 : 1e-5;
+  double worst = 0;
+  for (std::size_t k = 0; k < rec.steps.size(); ++k)
+    worst = std::max(worst, std::sqrt(run.errors.position_sq[k] + run.errors.heading_sq[k]));
+  EXPECT_LT(worst, tol) << GetParam();
+  EXPECT_EQ(run.result.final_map.size(), rec.landmarkCount());
+  for (const auto& [id, m] : run.result.final_map)
+    EXPECT_LT((m.p - rec.truth_landmarks.at(id)).norm(), tol) << GetParam() << " landmark " << id;
+}
+
+// Section V-B for bearing-only SLAM: the observability matrix (54) of each estimator's own
+// Jacobians (the synthetic range-bearing initialisations included).
+TEST(BearingOnlyObservability, OcVariantsKeepTheThreeDimensionalNullspace) {
+  const core::Recording rec = sim::simulate(shortTable2(2), 3);
+  const std::map<std::string, int> expected = {
+      {"ideal-ekf", 3}, {"fej-ekf", 3}, {"oc-ekf", 3}, {"oc-ukf", 3}, {"std-ekf", 2}};
+  for (const auto& [name, dim] : expected) {
+    estimators::EstimatorOptions opt;
+    opt.log_jacobians = true;
+    auto est = estimators::makeEstimator(name, opt);
+    replay::replay(rec, *est);
+    const Eigen::MatrixXd M =
+        eval::observabilityMatrix(est->jacobianLog(), est->state().landmarkCount());
+    const eval::NullspaceAnalysis a = eval::analyzeNullspace(M);
+    const auto& s = a.singular_values;
+    EXPECT_EQ(a.dimension, dim) << name << ": smallest singular values (relative) "
+                                << (s.tail(4) / s(0)).transpose();
+    if (name == "oc-ekf" || name == "oc-ukf" || name == "fej-ekf") {
+      // ... and it is the nullspace of the estimator's own nullspace entries.
+      EXPECT_LT((M * a.nullspace).cwiseAbs().maxCoeff(), 1e-8 * s(0)) << name;
+    }
+  }
+  // The Std-UKF's inferred Jacobians leave no unobservable direction.
+  estimators::EstimatorOptions opt;
+  opt.log_jacobians = true;
+  auto std_ukf = estimators::makeEstimator("std-ukf", opt);
+  replay::replay(rec, *std_ukf);
+  const eval::NullspaceAnalysis a = eval::analyzeNullspace(
+      eval::observabilityMatrix(std_ukf->jacobianLog(), std_ukf->state().landmarkCount()));
+  EXPECT_LT(a.dimension, 3);
+}
+
+// OC-UKF: the nullspace entries (57)/(60) of landmarks initialised by the delayed initialiser
+// keep U = [Pi; N_Lj] (65) of rank 3 for every landmark.
+TEST(BearingOnlyObservability, OcUkfNullspaceEntriesHaveFullRank) {
+  const core::Recording rec = sim::simulate(shortTable2(1), 8);
+  estimators::EstimatorOptions opt;
+  // The OC-UKF's N_Lj entries (60) make U = [Pi; N_Lj] rank 3 for every landmark.
+  estimators::ConstantSizeUkf ocu(estimators::RegressionPolicy::kObservabilityConstrained, opt);
+  replay::replay(rec, ocu);
+  ASSERT_TRUE(ocu.nullspaceInitialized());
+  for (int slot = 0; slot < ocu.state().landmarkCount(); ++slot) {
+    Eigen::Matrix<double, 5, 3> U;
+    U << ocu.propagatedRobotNullspace(), ocu.landmarkNullspace(slot);
+    const Eigen::FullPivLU<Eigen::Matrix<double, 5, 3>> lu(U);
+    EXPECT_EQ(lu.rank(), 3) << slot;
+  }
+}
+
+// Table II's headline: the OC-UKF is more consistent than the standard EKF and UKF.
+TEST(BearingOnlyMonteCarlo, ShortStudyRanksOcUkfAboveTheStandardFilters) {
+  const sim::CircleScenario sc = shortTable2(3);
+  auto simulate_run = [sc](std::uint64_t s) { return sim::simulate(sc, s); };
+  replay::MonteCarloOptions o;
+  o.runs = 6;
+  o.seed = 1;
+  o.threads = 2;
+  const std::vector<std::string> names = {"oc-ukf", "std-ukf", "std-ekf"};
+  const auto mc = replay::runMonteCarlo(simulate_run, names, o);
+  std::map<std::string, eval::ErrorSummary> s;
+  for (const auto& e : mc.estimators) {
+    EXPECT_EQ(e.failed_runs, 0) << e.name;
+    s[e.name] = e.accumulator.summary();
+  }
+  for (const char* bad : {"std-ukf", "std-ekf"})
+    EXPECT_LT(s["oc-ukf"].robot_pose_nees, s[bad].robot_pose_nees) << bad;
+  EXPECT_LT(s["oc-ukf"].landmark_position_nees, s["std-ekf"].landmark_position_nees);
+}
+
+}  // namespace
+}  // namespace ocslam
