@@ -8,6 +8,7 @@
 #include <Eigen/Eigenvalues>
 #include <Eigen/LU>
 #include <cmath>
+#include <nlohmann/json.hpp>
 
 #include "ocslam/core/angles.h"
 #include "ocslam/estimators/constant_size_ukf.h"
@@ -21,6 +22,7 @@
 #include "ocslam/replay/monte_carlo.h"
 #include "ocslam/replay/replay_engine.h"
 #include "ocslam/sim/simulator.h"
+#include "test_support.h"
 
 namespace ocslam {
 namespace {
@@ -347,6 +349,29 @@ TEST(BearingOnlyMonteCarlo, ShortStudyRanksOcUkfAboveTheStandardFilters) {
   for (const char* bad : {"std-ukf", "std-ekf"})
     EXPECT_LT(s["oc-ukf"].robot_pose_nees, s[bad].robot_pose_nees) << bad;
   EXPECT_LT(s["oc-ukf"].landmark_position_nees, s["std-ekf"].landmark_position_nees);
+}
+
+// The app runs the study: every estimator, all landmarks scored, results in JSON.
+TEST(BearingOnlyMonteCarlo, AppRunsTheTable2Scenario) {
+  testing::TempDir dir;
+  const auto r = testing::run(testing::appPath("ocslam-montecarlo") +
+                              " -q --scenario table2 --loops 1 --runs 2 --seed 3 --threads 1 "
+                              "--json " +
+                              (dir / "t2.json"));
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_NE(r.output.find("Bearing-only SLAM (Table II scenario)"), std::string::npos);
+  const auto j = nlohmann::json::parse(testing::readFile(dir / "t2.json"));
+  EXPECT_EQ(j["scenario"], "table2");
+  EXPECT_EQ(j["poses"], 127);  // round(2 pi / 0.05) + 1
+  ASSERT_EQ(j["filters"].size(), estimators::estimatorNames().size());
+  for (const auto& f : j["filters"]) {
+    EXPECT_EQ(f["failed_runs"], 0) << f["name"];
+    EXPECT_TRUE(std::isfinite(f["robot_pose_nees"].get<double>())) << f["name"];
+    EXPECT_GT(f["landmark_position_nees"].get<double>(), 0.0) << f["name"];
+  }
+  const auto bad = testing::run(testing::appPath("ocslam-montecarlo") + " --scenario table3");
+  EXPECT_EQ(bad.status, 2);
+  EXPECT_NE(bad.output.find("table2"), std::string::npos);
 }
 
 }  // namespace
