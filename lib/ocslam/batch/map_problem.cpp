@@ -11,6 +11,7 @@
 #include <stdexcept>
 #include <utility>
 
+#include "ocslam/batch/factors.h"
 #include "ocslam/core/angles.h"
 #include "ocslam/estimators/estimator_factory.h"
 #include "ocslam/models/range_bearing_model.h"
@@ -24,173 +25,6 @@ using Clock = std::chrono::steady_clock;
 double secondsSince(Clock::time_point t0) {
   return std::chrono::duration<double>(Clock::now() - t0).count();
 }
-
-// ---------------------------------------------------------------------------------------------
-// The pose manifold: x = [x, y, phi] with phi kept in (-pi, pi].
-
-/// Plus(x, delta) = [x + dx, y + dy, wrap(phi + dphi)]; Minus(y, x) = [y - x with the heading
-/// difference wrapped], so that a heading never drifts out of range and no step crosses +-pi.
-struct PlanarPosePlusMinus {
-  template <typename T>
-  bool Plus(const T* x, const T* delta, T* x_plus_delta) const {
-    x_plus_delta[0] = x[0] + delta[0];
-    x_plus_delta[1] = x[1] + delta[1];
-    x_plus_delta[2] = core::wrapAngle(x[2] + delta[2]);
-    return true;
-  }
-  template <typename T>
-  bool Minus(const T* y, const T* x, T* y_minus_x) const {
-    y_minus_x[0] = y[0] - x[0];
-    y_minus_x[1] = y[1] - x[1];
-    y_minus_x[2] = core::wrapAngle(y[2] - x[2]);
-    return true;
-  }
-};
-using PlanarPoseManifold = ceres::AutoDiffManifold<PlanarPosePlusMinus, 3, 3>;
-
-/// C(phi)^T v for jets: the global vector v expressed in the frame with heading phi.
-template <typename T>
-Eigen::Matrix<T, 2, 1> toBodyFrame(const T& phi, const Eigen::Matrix<T, 2, 1>& v) {
-  using std::cos;
-  using std::sin;
-  const T c = cos(phi), s = sin(phi);
-  return Eigen::Matrix<T, 2, 1>(c * v(0) + s * v(1), -s * v(0) + c * v(1));
-}
-
-// ---------------------------------------------------------------------------------------------
-// Factors. Each takes its measurement and the upper-triangular whitening W with
-// W^T W = Sigma^-1, and returns W (prediction - measurement) with every angle wrapped.
-
-/// Odometry from pose i to pose j = i + 1 (the paper's (10)): the pose increment
-/// e = [C(phi_i)^T (p_j - p_i) - d(o); wrap(phi_j - phi_i - dphi(o))] against the motion model's
-/// increment of the measured control o, whitened in the eigenbasis of its covariance
-/// Sigma = D Q D^T = V diag(lambda) V^T: r_n = (V^T e)_n / sigma_n with sigma_n = sqrt(lambda_n),
-/// or, for a direction no control noise reaches (lambda_n below lateral_sigma^2: the unicycle's
-/// and the car's lateral motion), sigma_n = the shared stiff sigma of the current stage.
-struct OdometryFactor {
-  OdometryFactor(const models::BodyIncrement& increment, const Eigen::Matrix3d& V,
-                 const Eigen::Vector3d& lambda, double degenerate_below, const double* stiff)
-      : d_(increment.d), dphi_(increment.dphi), V_(V), stiff_sigma_(stiff) {
-    for (int n = 0; n < 3; ++n) {
-      degenerate_[n] = !(lambda(n) >= degenerate_below * degenerate_below);
-      sigma_(n) = degenerate_[n] ? 0.0 : std::sqrt(lambda(n));
-    }
-  }
-
-  bool degenerate() const { return degenerate_[0] || degenerate_[1] || degenerate_[2]; }
-
-  template <typename T>
-  bool operator()(const T* x_i, const T* x_j, T* residual) const {
-    const Eigen::Matrix<T, 2, 1> dp(x_j[0] - x_i[0], x_j[1] - x_i[1]);
-    const Eigen::Matrix<T, 2, 1> d_hat = toBodyFrame(x_i[2], dp);
-    Eigen::Matrix<T, 3, 1> e;
-    e << d_hat(0) - T(d_(0)), d_hat(1) - T(d_(1)), core::wrapAngle(x_j[2] - x_i[2] - T(dphi_));
-    const Eigen::Matrix<T, 3, 1> e_eig = V_.transpose().cast<T>() * e;
-    for (int n = 0; n < 3; ++n)
-      residual[n] = e_eig(n) / T(degenerate_[n] ? *stiff_sigma_ : sigma_(n));
-    return true;
-  }
-
- private:
-  Eigen::Vector2d d_;
-  double dphi_;
-  Eigen::Matrix3d V_;
-  Eigen::Vector3d sigma_;
-  bool degenerate_[3];
-  const double* stiff_sigma_;  ///< owned by solveMap, changed between continuation stages
-};
-
-/// Range-bearing observation (the paper's (17)): h(r) = [|r|, atan2(r_y, r_x)],
-/// r = C(phi)^T (p_L - p_R), bearing residual wrapped.
-struct RangeBearingFactor {
-  RangeBearingFactor(const Eigen::Vector2d& z, const Eigen::Matrix2d& W) : z_(z), W_(W) {}
-
-  template <typename T>
-  bool operator()(const T* x_R, const T* p_L, T* residual) const {
-    using std::atan2;
-    using std::sqrt;
-    const Eigen::Matrix<T, 2, 1> r =
-        toBodyFrame(x_R[2], Eigen::Matrix<T, 2, 1>(p_L[0] - x_R[0], p_L[1] - x_R[1]));
-    Eigen::Matrix<T, 2, 1> e;
-    e << sqrt(r.squaredNorm()) - T(z_(0)), core::wrapAngle(atan2(r(1), r(0)) - T(z_(1)));
-    Eigen::Map<Eigen::Matrix<T, 2, 1>> out(residual);
-    out = W_.cast<T>() * e;
-    return true;
-  }
-
- private:
-  Eigen::Vector2d z_;
-  Eigen::Matrix2d W_;
-};
-
-/// Relative-position observation (the Victoria Park graph's LANDMARK records): h(r) = r.
-struct CartesianFactor {
-  CartesianFactor(const Eigen::Vector2d& z, const Eigen::Matrix2d& W) : z_(z), W_(W) {}
-
-  template <typename T>
-  bool operator()(const T* x_R, const T* p_L, T* residual) const {
-    const Eigen::Matrix<T, 2, 1> r =
-        toBodyFrame(x_R[2], Eigen::Matrix<T, 2, 1>(p_L[0] - x_R[0], p_L[1] - x_R[1]));
-    Eigen::Map<Eigen::Matrix<T, 2, 1>> out(residual);
-    out = W_.cast<T>() * (r - z_.cast<T>());
-    return true;
-  }
-
- private:
-  Eigen::Vector2d z_;
-  Eigen::Matrix2d W_;
-};
-
-/// A KNOWN landmark (blueprint corner): (p_L - p_known) / sigma per axis.
-struct KnownLandmarkPrior {
-  KnownLandmarkPrior(const Eigen::Vector2d& p, double sigma) : p_(p), sigma_(sigma) {}
-
-  template <typename T>
-  bool operator()(const T* p_L, T* residual) const {
-    residual[0] = (p_L[0] - T(p_(0))) / T(sigma_);
-    residual[1] = (p_L[1] - T(p_(1))) / T(sigma_);
-    return true;
-  }
-
- private:
-  Eigen::Vector2d p_;
-  double sigma_;
-};
-
-/// The START prior on pose 0: W [x - x0; y - y0; wrap(phi - phi0)].
-struct StartPrior {
-  StartPrior(const core::Pose2& x0, const Eigen::Matrix3d& W) : x0_(x0), W_(W) {}
-
-  template <typename T>
-  bool operator()(const T* x, T* residual) const {
-    Eigen::Matrix<T, 3, 1> e;
-    e << x[0] - T(x0_(0)), x[1] - T(x0_(1)), core::wrapAngle(x[2] - T(x0_(2)));
-    Eigen::Map<Eigen::Matrix<T, 3, 1>> out(residual);
-    out = W_.cast<T>() * e;
-    return true;
-  }
-
- private:
-  core::Pose2 x0_;
-  Eigen::Matrix3d W_;
-};
-
-// ---------------------------------------------------------------------------------------------
-// Whitening.
-
-/// W upper triangular with W^T W = Sigma^-1 (Sigma positive definite): W = L^T for the Cholesky
-/// factor L L^T of Sigma^-1. Throws std::invalid_argument otherwise.
-template <int N>
-Eigen::Matrix<double, N, N> sqrtInformation(const Eigen::Matrix<double, N, N>& Sigma,
-                                            const char* what) {
-  const Eigen::LLT<Eigen::Matrix<double, N, N>> llt(Sigma.inverse());
-  if (!Sigma.allFinite() || llt.info() != Eigen::Success)
-    throw std::invalid_argument(std::string("batch MAP: ") + what +
-                                " covariance is not positive definite");
-  return llt.matrixU();
-}
-
-// ---------------------------------------------------------------------------------------------
 
 class ProgressCallback final : public ceres::IterationCallback {
  public:
@@ -218,25 +52,6 @@ class ProgressCallback final : public ceres::IterationCallback {
   double lateral_sigma_ = 0.0;
   const std::function<void(const IterationInfo&)>& f_;
 };
-
-enum class MeasurementKind { kRangeBearing, kCartesian };
-
-MeasurementKind measurementKind(const core::Recording& rec) {
-  if (dynamic_cast<const models::RangeBearingModel*>(rec.measurement.get()))
-    return MeasurementKind::kRangeBearing;
-  if (dynamic_cast<const models::CartesianModel*>(rec.measurement.get()))
-    return MeasurementKind::kCartesian;
-  throw std::invalid_argument("batch MAP: measurement model '" +
-                              (rec.measurement ? rec.measurement->name() : std::string("none")) +
-                              "' is not supported (range-bearing or cartesian)");
-}
-
-bool startIsTiny(const core::Recording& rec, double tiny_sigma) {
-  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(rec.start_cov);
-  if (!rec.start_cov.allFinite() || eig.info() != Eigen::Success) return true;
-  const Eigen::Vector3d lambda = eig.eigenvalues();
-  return lambda.minCoeff() <= 0.0 || std::sqrt(lambda.maxCoeff()) < tiny_sigma;
-}
 
 void validate(const core::Recording& rec, const MapOptions& o) {
   if (rec.steps.empty()) throw std::invalid_argument("batch MAP: the recording has no steps");
@@ -386,14 +201,9 @@ MapResult solveMap(const core::Recording& rec, const MapInitialGuess& guess,
   for (std::size_t k = 0; k + 1 < n; ++k) {
     const core::Step& s = rec.steps[k];
     const double dt = rec.steps[k + 1].t - s.t;
-    const ControlJac D = rec.motion->incrementJacobian(s.control, dt);
-    const Eigen::Matrix3d Sigma = D * s.Q * D.transpose();
-    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(0.5 * (Sigma + Sigma.transpose()));
-    if (!Sigma.allFinite() || eig.info() != Eigen::Success)
-      throw std::invalid_argument("batch MAP: odometry covariance of step " + std::to_string(k) +
-                                  " is not finite");
-    auto* factor = new OdometryFactor(rec.motion->increment(s.control, dt), eig.eigenvectors(),
-                                      eig.eigenvalues(), options.lateral_sigma, &stiff_sigma);
+    auto* factor =
+        makeOdometryFactor(*rec.motion, s.control, s.Q, dt, options.lateral_sigma, &stiff_sigma,
+                           "batch MAP: odometry covariance of step " + std::to_string(k));
     any_degenerate = any_degenerate || factor->degenerate();
     problem.AddResidualBlock(new ceres::AutoDiffCostFunction<OdometryFactor, 3, 3, 3>(factor),
                              nullptr, &poses[3 * k], &poses[3 * (k + 1)]);

@@ -7,12 +7,15 @@
 #include "ocslam/estimators/constant_size_ukf.h"
 #include "ocslam/estimators/ekf.h"
 #include "ocslam/estimators/full_state_ukf.h"
+#include "ocslam/estimators/isam_like.h"
 
 namespace ocslam::estimators {
 
+bool onlyWhenNamed(const std::string& name) { return name == "isam-like"; }
+
 const std::vector<std::string>& estimatorNames() {
-  static const std::vector<std::string> names = {"ideal-ekf", "std-ekf", "fej-ekf", "oc-ekf",
-                                                 "std-ukf",   "oc-ukf",  "full-ukf"};
+  static const std::vector<std::string> names = {"ideal-ekf", "std-ekf", "fej-ekf",  "oc-ekf",
+                                                 "std-ukf",   "oc-ukf",  "full-ukf", "isam-like"};
   return names;
 }
 
@@ -26,8 +29,10 @@ std::unique_ptr<Estimator> makeEstimator(const std::string& name, const Estimato
   if (name == "oc-ukf")
     return std::make_unique<ConstantSizeUkf>(RegressionPolicy::kObservabilityConstrained, o);
   if (name == "full-ukf") return std::make_unique<FullStateUkf>(o);
-  throw std::invalid_argument("unknown estimator '" + name + "' (expected one of: ideal-ekf, " +
-                              "std-ekf, fej-ekf, oc-ekf, std-ukf, oc-ukf, full-ukf, all)");
+  if (name == "isam-like") return std::make_unique<IsamLike>(o);
+  throw std::invalid_argument(
+      "unknown estimator '" + name + "' (expected one of: ideal-ekf, " +
+      "std-ekf, fej-ekf, oc-ekf, std-ukf, oc-ukf, full-ukf, isam-like, all)");
 }
 
 std::vector<std::string> parseEstimatorList(const std::string& list, bool has_truth) {
@@ -42,13 +47,13 @@ std::vector<std::string> parseEstimatorList(const std::string& list, bool has_tr
   while (in >> tok) {
     if (tok == "all") {
       for (const std::string& n : estimatorNames())
-        if (n != "ideal-ekf" || has_truth) add(n);
+        if ((n != "ideal-ekf" || has_truth) && !onlyWhenNamed(n)) add(n);
       continue;
     }
     if (std::find(estimatorNames().begin(), estimatorNames().end(), tok) == estimatorNames().end())
       throw std::invalid_argument("unknown estimator '" + tok +
                                   "' (expected one of: ideal-ekf, std-ekf, fej-ekf, oc-ekf, "
-                                  "std-ukf, oc-ukf, full-ukf, all)");
+                                  "std-ukf, oc-ukf, full-ukf, isam-like, all)");
     if (tok == "ideal-ekf" && !has_truth)
       throw std::invalid_argument("ideal-ekf needs a recording with TRUTH lines");
     add(tok);

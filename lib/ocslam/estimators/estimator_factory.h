@@ -13,8 +13,12 @@ namespace ocslam::estimators {
 const std::vector<std::string>& estimatorNames();
 /// Builds an estimator by name; throws std::invalid_argument for an unknown name.
 std::unique_ptr<Estimator> makeEstimator(const std::string& name, const EstimatorOptions& options);
+/// True for the estimators "all" leaves out: isam-like (a smoother, far slower than the
+/// filters) runs only when named ("all,isam-like").
+bool onlyWhenNamed(const std::string& name);
 /// Parses a comma- or space-separated list; "all" expands to every estimator the recording
-/// supports (`has_truth` decides ideal-ekf). Throws std::invalid_argument on unknown names.
+/// supports (`has_truth` decides ideal-ekf) except the onlyWhenNamed ones. Throws
+/// std::invalid_argument on unknown names.
 std::vector<std::string> parseEstimatorList(const std::string& list, bool has_truth);
 
 }  // namespace ocslam::estimators

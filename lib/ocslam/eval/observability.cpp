@@ -61,6 +61,7 @@ NullspaceAnalysis analyzeNullspace(const Eigen::MatrixXd& M, double relative_tol
     if (s(i) > out.tolerance) ++rank;
   out.dimension = n - rank;
   out.nullspace = svd.matrixV().rightCols(out.dimension);
+  out.weakest = svd.matrixV().rightCols(std::min(3, n));
   return out;
 }
 

@@ -17,6 +17,9 @@ struct NullspaceAnalysis {
   int dimension = 0;                ///< singular values below tolerance * sigma_max
   Eigen::VectorXd singular_values;  ///< descending
   Eigen::MatrixXd nullspace;        ///< orthonormal basis (columns)
+  /// The right singular vectors of the three smallest singular values (fewer if n < 3): the
+  /// nullspace when its dimension is 3, else the three least observable directions.
+  Eigen::MatrixXd weakest;
   double tolerance = 0;
 };
 

@@ -1,0 +1,315 @@
+#include "ocslam/estimators/isam_like.h"
+
+#include <time.h>
+
+#include <Eigen/Cholesky>
+#include <Eigen/LU>
+#include <array>
+#include <deque>
+#include <stdexcept>
+#include <string>
+
+#include "ocslam/batch/factors.h"
+#include "ocslam/core/angles.h"
+
+namespace ocslam::estimators {
+namespace {
+
+double threadCpu() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
+
+/// One factor of the graph: its cost function (owned by the whole problem) and its blocks.
+struct Factor {
+  ceres::CostFunction* cost = nullptr;
+  double* a = nullptr;
+  double* b = nullptr;  ///< nullptr for a unary factor
+  int slot = -1;        ///< the landmark of a measurement factor
+};
+
+}  // namespace
+
+struct IsamLike::Graph {
+  // Declared before the problem: the problem refers to it and is destroyed first.
+  batch::PlanarPoseManifold manifold;
+  std::unique_ptr<ceres::Problem> problem;
+  // Stable addresses: a deque never moves its elements on push_back.
+  std::deque<std::array<double, 3>> poses;
+  std::deque<std::array<double, 2>> landmarks;    ///< by slot
+  std::vector<int> first_seen;                    ///< by slot: pose index of the first sighting
+  std::vector<Factor> known;                      ///< by slot: KNOWN prior (cost nullptr if none)
+  Factor start_prior;                             ///< cost nullptr when pose 0 is held at START
+  std::vector<Factor> odometry;                   ///< [k]: pose k -> k + 1
+  std::vector<std::vector<Factor>> measurements;  ///< by pose
+  bool first_fixed = false;
+  batch::MeasurementKind kind = batch::MeasurementKind::kRangeBearing;
+  double stiff_sigma = 1e-6;
+  bool any_degenerate = false;  ///< some odometry factor has a stiff (lateral) direction
+  const std::map<int, core::KnownLandmark>* known_landmarks = nullptr;
+};
+
+IsamLike::IsamLike(EstimatorOptions options, IsamLikeOptions isam)
+    : Estimator(options), isam_(isam) {
+  if (isam_.resolve_every < 1) throw std::invalid_argument("isam-like: resolve_every < 1");
+  if (!(isam_.lateral_sigma > 0.0)) throw std::invalid_argument("isam-like: lateral_sigma <= 0");
+  if (!(isam_.lateral_sigma_step > 1.0))
+    throw std::invalid_argument("isam-like: lateral_sigma_step must be > 1");
+}
+
+IsamLike::~IsamLike() = default;
+
+void IsamLike::reset(const core::Recording& recording) {
+  Estimator::reset(recording);
+  isam_counters_ = IsamLikeCounters{};
+  graph_ = std::make_unique<Graph>();
+  Graph& g = *graph_;
+  g.kind = batch::measurementKind(recording);  // throws for bearing-only and other models
+  g.stiff_sigma = isam_.lateral_sigma;
+  g.known_landmarks = &recording.known;
+  ceres::Problem::Options po;
+  po.manifold_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
+  g.problem = std::make_unique<ceres::Problem>(po);
+
+  g.poses.push_back({recording.start(0), recording.start(1), core::wrapAngle(recording.start(2))});
+  g.measurements.emplace_back();
+  double* x0 = g.poses.back().data();
+  g.problem->AddParameterBlock(x0, 3, &g.manifold);
+  // Gauge as the batch MAP's Gauge::kAuto: START's prior, or pose 0 held at START.
+  g.first_fixed = batch::startIsTiny(recording, isam_.tiny_start_sigma);
+  if (g.first_fixed) {
+    g.problem->SetParameterBlockConstant(x0);
+  } else {
+    g.start_prior.cost = new ceres::AutoDiffCostFunction<batch::StartPrior, 3, 3>(
+        new batch::StartPrior(recording.start, batch::sqrtInformation<3>(
+                                                   Eigen::Matrix3d(recording.start_cov), "START")));
+    g.start_prior.a = x0;
+    g.problem->AddResidualBlock(g.start_prior.cost, nullptr, x0);
+  }
+  copyNewestPoseToState();
+}
+
+void IsamLike::copyNewestPoseToState() {
+  const std::array<double, 3>& x = graph_->poses.back();
+  state_.setRobot(core::Pose2(x[0], x[1], core::wrapAngle(x[2])));
+}
+
+void IsamLike::propagate(const ControlVec& o, const ControlCov& Q, double dt,
+                         const std::vector<int>& /*next_ids*/) {
+  Graph& g = *graph_;
+  const core::Pose2 x_prev = state_.robot();
+  const core::Pose2 x_new = motion_->propagate(x_prev, o, dt);
+  // The new pose starts at the motion model's prediction: the odometry residual is zero there.
+  g.poses.push_back({x_new(0), x_new(1), x_new(2)});
+  g.measurements.emplace_back();
+  double* xi = g.poses[g.poses.size() - 2].data();
+  double* xj = g.poses.back().data();
+  g.problem->AddParameterBlock(xj, 3, &g.manifold);
+  auto* factor =
+      batch::makeOdometryFactor(*motion_, o, Q, dt, isam_.lateral_sigma, &g.stiff_sigma,
+                                "isam-like: odometry covariance of step " + std::to_string(step_));
+  g.any_degenerate = g.any_degenerate || factor->degenerate();
+  Factor f{new ceres::AutoDiffCostFunction<batch::OdometryFactor, 3, 3, 3>(factor), xi, xj};
+  g.problem->AddResidualBlock(f.cost, nullptr, xi, xj);
+  g.odometry.push_back(f);
+  ++step_;
+  ++counters_.propagations;
+
+  // Between re-solves the joint marginal of [newest pose; landmarks] is propagated as (32)-(33):
+  // P_RR <- Phi_R P_RR Phi_R^T + G_R Q G_R^T, P_RL <- Phi_R P_RL (Std-EKF Jacobians).
+  const Eigen::Matrix3d Phi = models::MotionModel::robotJacobian(x_prev.head<2>(), x_new.head<2>());
+  const ControlJac G = motion_->noiseJacobian(x_prev(2), o, dt);
+  auto P = state_.cov();
+  const int n = state_.dim();
+  const Eigen::Matrix3d P_RR =
+      Phi * P.topLeftCorner<3, 3>() * Phi.transpose() + G * Q * G.transpose();
+  if (n > 3) {
+    const Eigen::MatrixXd P_RL = Phi * P.topRightCorner(3, n - 3);
+    P.topRightCorner(3, n - 3) = P_RL;
+    P.bottomLeftCorner(n - 3, 3) = P_RL.transpose();
+  }
+  P.topLeftCorner<3, 3>() = 0.5 * (P_RR + P_RR.transpose());
+  state_.setRobot(x_new);
+
+  if (step_ % isam_.resolve_every == 0) fullSolve();
+}
+
+ObservationOutcome IsamLike::observe(const core::Observation& obs) {
+  if (obs.landmark_id < 0) return ObservationOutcome::kSkipped;
+  if (obs.z.size() != 2 || obs.R.rows() != 2 || obs.R.cols() != 2)
+    throw std::invalid_argument("isam-like: observation is not 2-D");
+  Graph& g = *graph_;
+  const core::Pose2 x_R = state_.robot();
+  const Eigen::Matrix3d P_RR = state_.robotCov();
+  const Eigen::Matrix2d R = obs.R;
+  int slot = state_.slotOf(obs.landmark_id);
+  const bool init = slot < 0;
+  MeasJacRobot H_R;
+  MeasJacLandmark H_L;
+  Eigen::Vector2d p_L = init ? measurement_->inverse(x_R, obs.z) : state_.landmark(slot);
+  measurement_->jacobians(x_R(2), p_L - x_R.head<2>(), &H_R, &H_L);
+  const Eigen::Matrix<double, 2, 3> HR = H_R;
+  const Eigen::Matrix2d HL = H_L;
+
+  if (!init) {
+    // The incremental step: one Gauss-Newton step on the newest pose and the landmarks against
+    // the marginal prior, i.e. the update (21)-(24) with H at the current estimate.
+    const int L = SlamState::index(slot);
+    const int n = state_.dim();
+    const auto P = state_.cov();
+    if (PHt_buffer_.rows() < n) PHt_buffer_.resize(2 * n, kMaxMeasurementDim);
+    PHt_buffer_.topRows(n).leftCols(2).noalias() =
+        P.leftCols<3>() * HR.transpose() + P.middleCols<2>(L) * HL.transpose();
+    const MeasCov S = HR * PHt_buffer_.topRows<3>().leftCols(2) +
+                      HL * PHt_buffer_.middleRows<2>(L).leftCols(2) + R;
+    const MeasVec nu = measurement_->difference(obs.z, measurement_->predict(x_R, p_L));
+    if (!passesGate(S, nu)) return ObservationOutcome::kRejected;
+    if (!kalmanUpdate(PHt_buffer_.topRows(n).leftCols(2), S, nu))
+      throw std::runtime_error("isam-like: innovation covariance is not positive definite");
+  } else {
+    // New landmark: p_L = g(x_R, z) (42), the augmentation (49)-(51) with A_x = -H_L^-1 H_R,
+    // P_LL = H_L^-1 (H_R P_RR H_R^T + R) H_L^-T. It is exactly determined by this measurement.
+    const Eigen::Matrix2d Hinv = HL.inverse();
+    const Eigen::Matrix2d P_LL = Hinv * (HR * P_RR * HR.transpose() + R) * Hinv.transpose();
+    const Eigen::Matrix<double, 2, 3> A_x = -Hinv * HR;
+    slot = state_.addLandmarkFromRobot(obs.landmark_id, p_L, A_x, 0.5 * (P_LL + P_LL.transpose()));
+    g.landmarks.push_back({p_L(0), p_L(1)});
+    g.first_seen.push_back(step_);
+    g.problem->AddParameterBlock(g.landmarks.back().data(), 2);
+    Factor known;
+    const auto it = g.known_landmarks->find(obs.landmark_id);
+    if (it != g.known_landmarks->end()) {
+      if (!(it->second.sigma > 0.0))
+        throw std::invalid_argument("isam-like: KNOWN landmark " + std::to_string(obs.landmark_id) +
+                                    " has a non-positive sigma");
+      known.cost = new ceres::AutoDiffCostFunction<batch::KnownLandmarkPrior, 2, 2>(
+          new batch::KnownLandmarkPrior(it->second.p, it->second.sigma));
+      known.a = g.landmarks.back().data();
+      known.slot = slot;
+      g.problem->AddResidualBlock(known.cost, nullptr, known.a);
+    }
+    g.known.push_back(known);
+  }
+
+  const Eigen::Matrix2d W = batch::sqrtInformation<2>(R, "measurement");
+  const Eigen::Vector2d z = obs.z;
+  Factor f;
+  f.cost = g.kind == batch::MeasurementKind::kRangeBearing
+               ? static_cast<ceres::CostFunction*>(
+                     new ceres::AutoDiffCostFunction<batch::RangeBearingFactor, 2, 3, 2>(
+                         new batch::RangeBearingFactor(z, W)))
+               : new ceres::AutoDiffCostFunction<batch::CartesianFactor, 2, 3, 2>(
+                     new batch::CartesianFactor(z, W));
+  f.a = g.poses.back().data();
+  f.b = g.landmarks[slot].data();
+  f.slot = slot;
+  g.problem->AddResidualBlock(f.cost, nullptr, f.a, f.b);
+  g.measurements.back().push_back(f);
+  copyStateToGraph();
+  if (init) {
+    ++counters_.initializations;
+    return ObservationOutcome::kInitialized;
+  }
+  ++counters_.updates;
+  return ObservationOutcome::kUpdated;
+}
+
+void IsamLike::copyStateToGraph() {
+  // The incremental step moved the newest pose and the landmarks: the graph's values follow, so
+  // the next re-solve starts from the current estimate (older poses keep theirs).
+  Graph& g = *graph_;
+  const core::Pose2 x = state_.robot();
+  g.poses.back() = {x(0), x(1), x(2)};
+  for (int s = 0; s < state_.landmarkCount(); ++s) {
+    const Eigen::Vector2d p = state_.landmark(s);
+    g.landmarks[s] = {p(0), p(1)};
+  }
+}
+
+void IsamLike::fullSolve() {
+  Graph& g = *graph_;
+  const double t0 = threadCpu();
+  ceres::Solver::Options so;
+  so.linear_solver_type = ceres::SPARSE_NORMAL_CHOLESKY;
+  so.sparse_linear_algebra_library_type = ceres::SUITE_SPARSE;
+  so.max_num_iterations = isam_.full_iterations;
+  so.num_threads = 1;
+  so.function_tolerance = 1e-10;
+  so.gradient_tolerance = 1e-12;
+  so.parameter_tolerance = 1e-10;
+  so.logging_type = ceres::SILENT;
+  // Continuation on the stiff lateral sigma, as the batch MAP (map_problem.cpp): the incremental
+  // steps move poses sideways, which a 1e-6 m lateral sigma makes a ~1e10 initial cost; solving
+  // first with a soft sigma and tightening it by lateral_sigma_step reaches the optimum quickly.
+  std::vector<double> schedule;
+  if (g.any_degenerate)
+    for (double sigma = isam_.lateral_sigma_start; sigma > isam_.lateral_sigma;
+         sigma /= isam_.lateral_sigma_step)
+      schedule.push_back(sigma);
+  schedule.push_back(isam_.lateral_sigma);
+  ceres::Solver::Summary summary;
+  for (double sigma : schedule) {
+    g.stiff_sigma = sigma;
+    ceres::Solve(so, g.problem.get(), &summary);
+    if (!summary.IsSolutionUsable()) break;
+  }
+  g.stiff_sigma = isam_.lateral_sigma;
+  if (summary.termination_type != ceres::CONVERGENCE) ++isam_counters_.unconverged_solves;
+  const double t1 = threadCpu();
+  ++isam_counters_.full_solves;
+  isam_counters_.full_solve_steps.push_back(step_);
+  isam_counters_.full_solve_cpu_s += t1 - t0;
+
+  copyNewestPoseToState();
+  const int landmarks = static_cast<int>(g.landmarks.size());
+  for (int s = 0; s < landmarks; ++s)
+    state_.mean().segment<2>(SlamState::index(s)) =
+        Eigen::Vector2d(g.landmarks[s][0], g.landmarks[s][1]);
+
+  // The joint marginal of [newest pose; every landmark] at the new optimum (ceres::Covariance,
+  // SPARSE_QR of the whole Jacobian: every past pose marginalised). If Ceres cannot compute it
+  // (rank-deficient problem) the propagated one is kept and the failure counted.
+  ceres::Covariance::Options co;
+  co.algorithm_type = ceres::SPARSE_QR;
+  co.sparse_linear_algebra_library_type = ceres::SUITE_SPARSE;
+  co.num_threads = 1;
+  ceres::Covariance covariance(co);
+  std::vector<const double*> vars;  // in state order, with their tangent dimension
+  std::vector<int> offset;
+  const double* newest = g.poses.back().data();
+  const bool newest_constant = g.poses.size() == 1 && g.first_fixed;
+  if (!newest_constant) {
+    vars.push_back(newest);
+    offset.push_back(0);
+  }
+  for (int s = 0; s < landmarks; ++s) {
+    vars.push_back(g.landmarks[s].data());
+    offset.push_back(SlamState::index(s));
+  }
+  std::vector<std::pair<const double*, const double*>> blocks;
+  for (std::size_t i = 0; i < vars.size(); ++i)
+    for (std::size_t j = i; j < vars.size(); ++j) blocks.emplace_back(vars[i], vars[j]);
+  if (!blocks.empty() && covariance.Compute(blocks, g.problem.get())) {
+    auto P = state_.cov();
+    P.setZero();
+    Eigen::Matrix<double, 3, 3, Eigen::RowMajor> C;
+    for (std::size_t i = 0; i < vars.size(); ++i)
+      for (std::size_t j = i; j < vars.size(); ++j) {
+        const int ri = offset[i] == 0 ? 3 : 2, rj = offset[j] == 0 ? 3 : 2;
+        covariance.GetCovarianceBlockInTangentSpace(vars[i], vars[j], C.data());
+        // Row-major ri x rj in the first ri * rj entries.
+        for (int r = 0; r < ri; ++r)
+          for (int c = 0; c < rj; ++c) {
+            P(offset[i] + r, offset[j] + c) = C.data()[r * rj + c];
+            P(offset[j] + c, offset[i] + r) = C.data()[r * rj + c];
+          }
+      }
+    state_.symmetrize();
+  } else {
+    ++isam_counters_.covariance_failures;
+  }
+  isam_counters_.covariance_cpu_s += threadCpu() - t1;
+}
+
+}  // namespace ocslam::estimators

@@ -1,0 +1,147 @@
+// The incremental smoother (isam-like): zero noise gives the truth, it is causal (the estimate
+// at step k does not depend on later data), it re-solves every N steps and reports finite NEES
+// from its newest-pose and landmark marginals. The invariant suite
+// (estimator_invariants_test.cpp) also runs it (PSD covariance, bit-identical repeats).
+
+#include "ocslam/estimators/isam_like.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "ocslam/estimators/estimator_factory.h"
+#include "ocslam/eval/truth_metrics.h"
+#include "ocslam/replay/evaluation.h"
+#include "ocslam/replay/replay_engine.h"
+#include "ocslam/sim/simulator.h"
+
+namespace ocslam {
+namespace {
+
+core::Recording circle(int loops, std::uint64_t seed) {
+  sim::CircleScenario sc;
+  sc.loops = loops;
+  return sim::simulate(sc, seed);
+}
+
+TEST(IsamLike, ZeroNoiseRecordingGivesTheTruth) {
+  sim::CircleScenario sc;
+  sc.loops = 1;
+  sc.noise = false;
+  const core::Recording rec = sim::simulate(sc, 3);
+  estimators::IsamLikeOptions io;
+  io.resolve_every = 50;
+  estimators::IsamLike est({}, io);
+  double worst = 0;
+  replay::replay(rec, est, [&](int k, const estimators::SlamState& s) {
+    worst = std::max(worst, (s.robot().head<2>() - rec.truth[k].head<2>()).norm());
+    worst = std::max(worst, std::abs(core::wrapAngle(s.robot()(2) - rec.truth[k](2))));
+  });
+  EXPECT_LT(worst, 1e-6);
+  for (int slot = 0; slot < est.state().landmarkCount(); ++slot)
+    EXPECT_LT((est.state().landmark(slot) - rec.truth_landmarks.at(est.state().idAt(slot))).norm(),
+              1e-6);
+  EXPECT_EQ(est.isamCounters().full_solves, static_cast<int>(rec.steps.size() - 1) / 50);
+}
+
+TEST(IsamLike, EstimateAtStepKIgnoresLaterData) {
+  const core::Recording full = circle(1, 7);
+  const core::Recording other = circle(1, 8);
+  // Cut after step k, or everything after k replaced by another seed's data (k = 100 is a
+  // re-solve step, the others are not).
+  for (int k : {40, 100, 173}) {
+    core::Recording cut = full;
+    cut.steps.resize(k + 1);
+    cut.truth.resize(k + 1);
+    core::Recording spliced = full;
+    for (std::size_t i = k + 1; i < spliced.steps.size(); ++i) spliced.steps[i] = other.steps[i];
+    auto run_to = [k](const core::Recording& rec) {
+      estimators::IsamLike est({});
+      std::vector<core::Pose2> poses;
+      std::vector<Eigen::Matrix3d> covs;
+      replay::replay(rec, est, [&](int step, const estimators::SlamState& s) {
+        if (step <= k) poses.push_back(s.robot());
+        if (step <= k) covs.push_back(s.robotCov());
+      });
+      return std::make_pair(poses, covs);
+    };
+    const auto a = run_to(cut), b = run_to(full), c = run_to(spliced);
+    ASSERT_EQ(a.first.size(), static_cast<std::size_t>(k + 1));
+    ASSERT_EQ(b.first.size(), a.first.size());
+    ASSERT_EQ(c.first.size(), a.first.size());
+    int differing = 0;
+    for (int i = 0; i <= k; ++i)  // bit-identical: nothing later was used
+      differing += a.first[i] != b.first[i] || a.first[i] != c.first[i] ||
+                   a.second[i] != b.second[i] || a.second[i] != c.second[i];
+    EXPECT_EQ(differing, 0) << "k = " << k;
+  }
+}
+
+TEST(IsamLike, ResolvesEveryNSteps) {
+  core::Recording rec = circle(1, 2);
+  rec.steps.resize(150);
+  rec.truth.resize(150);
+  for (int n : {1, 37, 100}) {  // 149 re-solves, 4, 1
+    estimators::IsamLikeOptions io;
+    io.resolve_every = n;
+    estimators::IsamLike est({}, io);
+    const replay::ReplayResult r = replay::replay(rec, est);
+    const int last = static_cast<int>(rec.steps.size()) - 1;
+    std::vector<int> expected;
+    for (int k = n; k <= last; k += n) expected.push_back(k);
+    EXPECT_EQ(est.isamCounters().full_solve_steps, expected) << "N = " << n;
+    EXPECT_GT(r.counters.updates, 0);
+    EXPECT_EQ(est.isamCounters().covariance_failures, 0);
+    EXPECT_EQ(est.isamCounters().unconverged_solves, 0);
+  }
+}
+
+TEST(IsamLike, FullResolveEveryStepMatchesTheBatchSolutionOfThePrefix) {
+  // With N = 1 the newest pose after each re-solve is the MAP estimate of the prefix; the
+  // observations of that step then only move it by the window solve, so compare at a step right
+  // after a propagation by cutting the recording there (its last step has no observations).
+  core::Recording rec = circle(1, 4);
+  rec.steps.resize(120);
+  rec.truth.resize(120);
+  rec.steps.back().observations.clear();
+  estimators::IsamLikeOptions io;
+  io.resolve_every = 1;
+  estimators::IsamLike est({}, io);
+  replay::replay(rec, est);
+  // A second smoother with a different period ends with a full re-solve at the same step
+  // (119 = 7 * 17): the two must agree on the newest pose (same optimum of the same problem).
+  io.resolve_every = 17;
+  estimators::IsamLike other({}, io);
+  replay::replay(rec, other);
+  EXPECT_LT((est.state().robot() - other.state().robot()).norm(), 1e-5);
+  EXPECT_LT((est.state().robotCov() - other.state().robotCov()).norm(),
+            1e-6 * est.state().robotCov().norm());
+}
+
+TEST(IsamLike, NeesIsFiniteAndCovarianceIsTheJointMarginal) {
+  const core::Recording rec = circle(2, 5);
+  const replay::EstimatorRun run = replay::runAndScore(rec, "isam-like", {});
+  ASSERT_EQ(run.failure_step, -1) << run.failure_reason;
+  const eval::ErrorSummary s = eval::summarizeRun(run.errors);
+  EXPECT_TRUE(std::isfinite(s.robot_pose_nees));
+  EXPECT_TRUE(std::isfinite(s.landmark_position_nees));
+  EXPECT_GT(s.robot_pose_nees, 0.0);
+  // At least as accurate as the Std-EKF on the same run (the smoother relinearises).
+  const replay::EstimatorRun ekf = replay::runAndScore(rec, "std-ekf", {});
+  EXPECT_LT(s.robot_position_rmse_m, eval::summarizeRun(ekf.errors).robot_position_rmse_m);
+  // The covariance is [newest pose; landmarks]' joint marginal: cross terms present.
+  auto est = estimators::makeEstimator("isam-like", {});
+  replay::replay(rec, *est);
+  const Eigen::MatrixXd P = est->state().cov();
+  EXPECT_GT(P.block(0, 3, 3, P.cols() - 3).cwiseAbs().maxCoeff(), 0.0);
+}
+
+TEST(IsamLike, AllLeavesItOutUnlessNamed) {
+  const auto all = estimators::parseEstimatorList("all", true);
+  EXPECT_EQ(std::find(all.begin(), all.end(), "isam-like"), all.end());
+  const auto named = estimators::parseEstimatorList("all,isam-like", true);
+  EXPECT_EQ(named.back(), "isam-like");
+}
+
+}  // namespace
+}  // namespace ocslam
