@@ -63,8 +63,8 @@ int main(int argc, char** argv) {
                           "seed of the fixed landmark map")(
         "loops", po::value(&loops), "loops of the trajectory (default: the scenario's)")(
         "filters,f", po::value(&filters)->default_value("all"),
-        "estimators, comma separated (ideal-ekf std-ekf fej-ekf oc-ekf std-ukf oc-ukf full-ukf) "
-        "or 'all'")(
+        "estimators, comma separated (ideal-ekf std-ekf fej-ekf oc-ekf std-ukf oc-ukf full-ukf "
+        "isam-like) or 'all' (without isam-like, the slow smoother: name it, 'all,isam-like')")(
         "threads,t",
         po::value(&mc.threads)
             ->default_value(static_cast<int>(std::max(1u, std::thread::hardware_concurrency()))),

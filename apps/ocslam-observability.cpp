@@ -172,16 +172,19 @@ int main(int argc, char** argv) {
           if (a.dimension == 3) angle = eval::subspaceAngle(a.nullspace, N);
           if (a.weakest.cols() == 3) weakest_angle = eval::subspaceAngle(a.weakest, N);
         }
-        auto fmt_angle = [](double v) { return v >= 0 ? std::to_string(v) : std::string("-"); };
+        auto fmt_angle = [](double v, const char* none) {
+          char b[32];
+          std::snprintf(b, sizeof b, "%.6g", v);
+          return v >= 0 ? std::string(b) : std::string(none);
+        };
         char buf[256];
         std::snprintf(buf, sizeof buf, "%.2e %.2e %.2e %.2e", rel(4), rel(3), rel(2), rel(1));
         std::printf("%-10s %8d %6d  %-44s %-12s %s\n", name.c_str(), k, a.dimension, buf,
-                    fmt_angle(angle).c_str(), fmt_angle(weakest_angle).c_str());
+                    fmt_angle(angle, "-").c_str(), fmt_angle(weakest_angle, "-").c_str());
         char row[512];
         std::snprintf(row, sizeof row, "%d,%s,%d,%.6g,%.6g,%.6g,%.6g,%s,%s\n", k, name.c_str(),
-                      a.dimension, rel(4), rel(3), rel(2), rel(1),
-                      angle >= 0 ? std::to_string(angle).c_str() : "",
-                      weakest_angle >= 0 ? std::to_string(weakest_angle).c_str() : "");
+                      a.dimension, rel(4), rel(3), rel(2), rel(1), fmt_angle(angle, "").c_str(),
+                      fmt_angle(weakest_angle, "").c_str());
         csv += row;
         nlohmann::json j;
         j["step"] = k;

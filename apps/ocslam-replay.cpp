@@ -41,8 +41,10 @@ int main(int argc, char** argv) {
         "format", po::value(&format)->default_value("auto"),
         "corner-log | victoria-isam | victoria-raw | mrclam | auto (detected)")(
         "filters,f", po::value(&filters)->default_value("all"),
-        "estimators, comma separated: ideal-ekf std-ekf fej-ekf oc-ekf std-ukf oc-ukf full-ukf, "
-        "or 'all' (every one the input supports; ideal-ekf needs TRUTH lines)")(
+        "estimators, comma separated: ideal-ekf std-ekf fej-ekf oc-ekf std-ukf oc-ukf full-ukf "
+        "isam-like, "
+        "or 'all' (every one the input supports except isam-like, which runs only when named: "
+        "'all,isam-like'; ideal-ekf needs TRUTH lines)")(
         "reference,r", po::value(&reference_path),
         "score against this batch-MAP reference (ocslam-map --out) instead of TRUTH")(
         "gps", po::value(&gps_path),

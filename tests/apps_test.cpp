@@ -121,5 +121,40 @@ TEST(ObservabilityApp, ReportsTheNullspaceOfEachEstimator) {
   EXPECT_NE(csv.find(",std-ukf,0,"), std::string::npos) << csv;
 }
 
+TEST(ObservabilityApp, StepsJsonAndTheAngleToTheTrueNullspace) {
+  TempDir dir;
+  const std::string in = smallRecording(dir);
+  const auto r = run(appPath("ocslam-observability") + " --input " + in +
+                     " --filters ideal-ekf,std-ekf,oc-ekf,isam-like --steps 20,120 --json " +
+                     (dir / "obs.json") + " --csv " + (dir / "obs.csv"));
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_NE(r.output.find("isam-like logs no Jacobians"), std::string::npos) << r.output;
+  const auto j = nlohmann::json::parse(testing::readFile(dir / "obs.json"));
+  ASSERT_EQ(j["rows"].size(), 6u);  // 3 estimators x 2 steps; isam-like skipped
+  for (const auto& row : j["rows"]) {
+    const std::string name = row["estimator"];
+    SCOPED_TRACE(name + " step " + std::to_string(row["step"].get<int>()));
+    EXPECT_TRUE(row["step"] == 20 || row["step"] == 120);
+    const double weakest = row["weakest3_angle_to_true_rad"];
+    if (name == "ideal-ekf") {
+      // Jacobians at the truth: its nullspace is the true one.
+      EXPECT_EQ(row["nullspace_dim"], 3);
+      EXPECT_LT(row["angle_to_true_rad"].get<double>(), 1e-6);
+    } else if (name == "std-ekf") {
+      EXPECT_EQ(row["nullspace_dim"], 2);
+      EXPECT_TRUE(row["angle_to_true_rad"].is_null());
+      EXPECT_GT(weakest, 1e-3);
+    } else {
+      EXPECT_EQ(row["nullspace_dim"], 3);  // OC-EKF: at its own linearisation points
+      EXPECT_GT(weakest, 1e-3);
+    }
+    EXPECT_LT(row["smallest_relative_singular_values"][0].get<double>(), 1e-12);
+  }
+  const auto bad = run(appPath("ocslam-observability") + " --input " + in + " --steps 5,x");
+  EXPECT_EQ(bad.status, 2);
+  const auto beyond = run(appPath("ocslam-observability") + " --input " + in + " --steps 9999");
+  EXPECT_EQ(beyond.status, 2);
+}
+
 }  // namespace
 }  // namespace ocslam
