@@ -1,4 +1,4 @@
-#!/usr/bin/env python3
+#!/usr/bin/python3
 """Plots ocslam-observability's CSV over time: per estimator, the nullspace dimension of the
 observability matrix (54), the smallest relative singular values that decide it, and the angle
 between the weakest three directions and the true unobservable subspace.
