@@ -4,8 +4,8 @@
 
 #include <Eigen/Cholesky>
 #include <Eigen/LU>
+#include <algorithm>
 #include <array>
-#include <deque>
 #include <stdexcept>
 #include <string>
 
@@ -21,28 +21,22 @@ double threadCpu() {
   return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
 }
 
-/// One factor of the graph: its cost function (owned by the whole problem) and its blocks.
-struct Factor {
-  ceres::CostFunction* cost = nullptr;
-  double* a = nullptr;
-  double* b = nullptr;  ///< nullptr for a unary factor
-  int slot = -1;        ///< the landmark of a measurement factor
-};
-
 }  // namespace
 
 struct IsamLike::Graph {
   // Declared before the problem: the problem refers to it and is destroyed first.
   batch::PlanarPoseManifold manifold;
   std::unique_ptr<ceres::Problem> problem;
-  // Stable addresses: a deque never moves its elements on push_back.
-  std::deque<std::array<double, 3>> poses;
-  std::deque<std::array<double, 2>> landmarks;    ///< by slot
-  std::vector<int> first_seen;                    ///< by slot: pose index of the first sighting
-  std::vector<Factor> known;                      ///< by slot: KNOWN prior (cost nullptr if none)
-  Factor start_prior;                             ///< cost nullptr when pose 0 is held at START
-  std::vector<Factor> odometry;                   ///< [k]: pose k -> k + 1
-  std::vector<std::vector<Factor>> measurements;  ///< by pose
+  // Every variable lives in one buffer allocated at reset: poses at 3 k, then landmarks at
+  // landmark_base + 2 slot. Stable addresses, and their order does not depend on the heap:
+  // ceres::Covariance orders parameter blocks by address, so scattered allocations would make
+  // the marginals (and every later step) differ in the last bits from run to run.
+  std::vector<double> storage;
+  int max_poses = 0, max_landmarks = 0;
+  int pose_count = 0, landmark_count = 0;
+  double* pose(int k) { return storage.data() + 3 * k; }
+  double* landmark(int slot) { return storage.data() + 3 * max_poses + 2 * slot; }
+  double* newestPose() { return pose(pose_count - 1); }
   bool first_fixed = false;
   batch::MeasurementKind kind = batch::MeasurementKind::kRangeBearing;
   double stiff_sigma = 1e-6;
@@ -72,26 +66,30 @@ void IsamLike::reset(const core::Recording& recording) {
   po.manifold_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
   g.problem = std::make_unique<ceres::Problem>(po);
 
-  g.poses.push_back({recording.start(0), recording.start(1), core::wrapAngle(recording.start(2))});
-  g.measurements.emplace_back();
-  double* x0 = g.poses.back().data();
+  // A landmark is only ever created by an observation: their count bounds the landmarks.
+  g.max_poses = static_cast<int>(std::max<std::size_t>(recording.steps.size(), 1));
+  g.max_landmarks = static_cast<int>(recording.measurementCount());
+  g.storage.assign(3 * static_cast<std::size_t>(g.max_poses) + 2 * g.max_landmarks, 0.0);
+  g.pose_count = 1;
+  double* x0 = g.pose(0);
+  x0[0] = recording.start(0);
+  x0[1] = recording.start(1);
+  x0[2] = core::wrapAngle(recording.start(2));
   g.problem->AddParameterBlock(x0, 3, &g.manifold);
   // Gauge as the batch MAP's Gauge::kAuto: START's prior, or pose 0 held at START.
   g.first_fixed = batch::startIsTiny(recording, isam_.tiny_start_sigma);
   if (g.first_fixed) {
     g.problem->SetParameterBlockConstant(x0);
   } else {
-    g.start_prior.cost = new ceres::AutoDiffCostFunction<batch::StartPrior, 3, 3>(
-        new batch::StartPrior(recording.start, batch::sqrtInformation<3>(
-                                                   Eigen::Matrix3d(recording.start_cov), "START")));
-    g.start_prior.a = x0;
-    g.problem->AddResidualBlock(g.start_prior.cost, nullptr, x0);
+    auto* prior = new ceres::AutoDiffCostFunction<batch::StartPrior, 3, 3>(new batch::StartPrior(
+        recording.start, batch::sqrtInformation<3>(Eigen::Matrix3d(recording.start_cov), "START")));
+    g.problem->AddResidualBlock(prior, nullptr, x0);
   }
   copyNewestPoseToState();
 }
 
 void IsamLike::copyNewestPoseToState() {
-  const std::array<double, 3>& x = graph_->poses.back();
+  const double* x = graph_->newestPose();
   state_.setRobot(core::Pose2(x[0], x[1], core::wrapAngle(x[2])));
 }
 
@@ -101,18 +99,20 @@ void IsamLike::propagate(const ControlVec& o, const ControlCov& Q, double dt,
   const core::Pose2 x_prev = state_.robot();
   const core::Pose2 x_new = motion_->propagate(x_prev, o, dt);
   // The new pose starts at the motion model's prediction: the odometry residual is zero there.
-  g.poses.push_back({x_new(0), x_new(1), x_new(2)});
-  g.measurements.emplace_back();
-  double* xi = g.poses[g.poses.size() - 2].data();
-  double* xj = g.poses.back().data();
+  if (g.pose_count >= g.max_poses)
+    throw std::logic_error("isam-like: more propagations than the recording has steps");
+  double* xi = g.newestPose();
+  double* xj = g.pose(g.pose_count++);
+  xj[0] = x_new(0);
+  xj[1] = x_new(1);
+  xj[2] = x_new(2);
   g.problem->AddParameterBlock(xj, 3, &g.manifold);
   auto* factor =
       batch::makeOdometryFactor(*motion_, o, Q, dt, isam_.lateral_sigma, &g.stiff_sigma,
                                 "isam-like: odometry covariance of step " + std::to_string(step_));
   g.any_degenerate = g.any_degenerate || factor->degenerate();
-  Factor f{new ceres::AutoDiffCostFunction<batch::OdometryFactor, 3, 3, 3>(factor), xi, xj};
-  g.problem->AddResidualBlock(f.cost, nullptr, xi, xj);
-  g.odometry.push_back(f);
+  g.problem->AddResidualBlock(
+      new ceres::AutoDiffCostFunction<batch::OdometryFactor, 3, 3, 3>(factor), nullptr, xi, xj);
   ++step_;
   ++counters_.propagations;
 
@@ -174,38 +174,34 @@ ObservationOutcome IsamLike::observe(const core::Observation& obs) {
     const Eigen::Matrix2d P_LL = Hinv * (HR * P_RR * HR.transpose() + R) * Hinv.transpose();
     const Eigen::Matrix<double, 2, 3> A_x = -Hinv * HR;
     slot = state_.addLandmarkFromRobot(obs.landmark_id, p_L, A_x, 0.5 * (P_LL + P_LL.transpose()));
-    g.landmarks.push_back({p_L(0), p_L(1)});
-    g.first_seen.push_back(step_);
-    g.problem->AddParameterBlock(g.landmarks.back().data(), 2);
-    Factor known;
+    if (g.landmark_count >= g.max_landmarks)
+      throw std::logic_error("isam-like: more landmarks than the recording has observations");
+    double* l = g.landmark(g.landmark_count++);
+    l[0] = p_L(0);
+    l[1] = p_L(1);
+    g.problem->AddParameterBlock(l, 2);
     const auto it = g.known_landmarks->find(obs.landmark_id);
     if (it != g.known_landmarks->end()) {
       if (!(it->second.sigma > 0.0))
         throw std::invalid_argument("isam-like: KNOWN landmark " + std::to_string(obs.landmark_id) +
                                     " has a non-positive sigma");
-      known.cost = new ceres::AutoDiffCostFunction<batch::KnownLandmarkPrior, 2, 2>(
-          new batch::KnownLandmarkPrior(it->second.p, it->second.sigma));
-      known.a = g.landmarks.back().data();
-      known.slot = slot;
-      g.problem->AddResidualBlock(known.cost, nullptr, known.a);
+      g.problem->AddResidualBlock(
+          new ceres::AutoDiffCostFunction<batch::KnownLandmarkPrior, 2, 2>(
+              new batch::KnownLandmarkPrior(it->second.p, it->second.sigma)),
+          nullptr, l);
     }
-    g.known.push_back(known);
   }
 
   const Eigen::Matrix2d W = batch::sqrtInformation<2>(R, "measurement");
   const Eigen::Vector2d z = obs.z;
-  Factor f;
-  f.cost = g.kind == batch::MeasurementKind::kRangeBearing
-               ? static_cast<ceres::CostFunction*>(
-                     new ceres::AutoDiffCostFunction<batch::RangeBearingFactor, 2, 3, 2>(
-                         new batch::RangeBearingFactor(z, W)))
-               : new ceres::AutoDiffCostFunction<batch::CartesianFactor, 2, 3, 2>(
-                     new batch::CartesianFactor(z, W));
-  f.a = g.poses.back().data();
-  f.b = g.landmarks[slot].data();
-  f.slot = slot;
-  g.problem->AddResidualBlock(f.cost, nullptr, f.a, f.b);
-  g.measurements.back().push_back(f);
+  ceres::CostFunction* cost =
+      g.kind == batch::MeasurementKind::kRangeBearing
+          ? static_cast<ceres::CostFunction*>(
+                new ceres::AutoDiffCostFunction<batch::RangeBearingFactor, 2, 3, 2>(
+                    new batch::RangeBearingFactor(z, W)))
+          : new ceres::AutoDiffCostFunction<batch::CartesianFactor, 2, 3, 2>(
+                new batch::CartesianFactor(z, W));
+  g.problem->AddResidualBlock(cost, nullptr, g.newestPose(), g.landmark(slot));
   copyStateToGraph();
   if (init) {
     ++counters_.initializations;
@@ -220,10 +216,10 @@ void IsamLike::copyStateToGraph() {
   // the next re-solve starts from the current estimate (older poses keep theirs).
   Graph& g = *graph_;
   const core::Pose2 x = state_.robot();
-  g.poses.back() = {x(0), x(1), x(2)};
+  std::copy(x.data(), x.data() + 3, g.newestPose());
   for (int s = 0; s < state_.landmarkCount(); ++s) {
     const Eigen::Vector2d p = state_.landmark(s);
-    g.landmarks[s] = {p(0), p(1)};
+    std::copy(p.data(), p.data() + 2, g.landmark(s));
   }
 }
 
@@ -262,10 +258,10 @@ void IsamLike::fullSolve() {
   isam_counters_.full_solve_cpu_s += t1 - t0;
 
   copyNewestPoseToState();
-  const int landmarks = static_cast<int>(g.landmarks.size());
+  const int landmarks = g.landmark_count;
   for (int s = 0; s < landmarks; ++s)
     state_.mean().segment<2>(SlamState::index(s)) =
-        Eigen::Vector2d(g.landmarks[s][0], g.landmarks[s][1]);
+        Eigen::Map<const Eigen::Vector2d>(g.landmark(s));
 
   // The joint marginal of [newest pose; every landmark] at the new optimum (ceres::Covariance,
   // SPARSE_QR of the whole Jacobian: every past pose marginalised). If Ceres cannot compute it
@@ -277,14 +273,14 @@ void IsamLike::fullSolve() {
   ceres::Covariance covariance(co);
   std::vector<const double*> vars;  // in state order, with their tangent dimension
   std::vector<int> offset;
-  const double* newest = g.poses.back().data();
-  const bool newest_constant = g.poses.size() == 1 && g.first_fixed;
+  const double* newest = g.newestPose();
+  const bool newest_constant = g.pose_count == 1 && g.first_fixed;
   if (!newest_constant) {
     vars.push_back(newest);
     offset.push_back(0);
   }
   for (int s = 0; s < landmarks; ++s) {
-    vars.push_back(g.landmarks[s].data());
+    vars.push_back(g.landmark(s));
     offset.push_back(SlamState::index(s));
   }
   std::vector<std::pair<const double*, const double*>> blocks;
