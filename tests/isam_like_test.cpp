@@ -9,6 +9,7 @@
 
 #include <cmath>
 
+#include "ocslam/batch/map_problem.h"
 #include "ocslam/estimators/estimator_factory.h"
 #include "ocslam/eval/truth_metrics.h"
 #include "ocslam/replay/evaluation.h"
@@ -116,6 +117,35 @@ TEST(IsamLike, FullResolveEveryStepMatchesTheBatchSolutionOfThePrefix) {
   EXPECT_LT((est.state().robot() - other.state().robot()).norm(), 1e-5);
   EXPECT_LT((est.state().robotCov() - other.state().robotCov()).norm(),
             1e-6 * est.state().robotCov().norm());
+}
+
+TEST(IsamLike, AfterAResolveTheEstimateAndMarginalsAreTheBatchMapOnes) {
+  // Cut at pose 100 (a re-solve step) with no observations there: the state is then the
+  // re-solve's, which must be the batch MAP solution of the same data (ocslam-map's solver,
+  // independently initialised by dead reckoning) with its ceres::Covariance marginals.
+  core::Recording rec = circle(1, 6);
+  rec.steps.resize(101);
+  rec.truth.resize(101);
+  rec.steps.back().observations.clear();
+  estimators::IsamLike est({});
+  replay::replay(rec, est);
+  ASSERT_EQ(est.isamCounters().full_solve_steps, std::vector<int>{100});
+  batch::MapOptions mo;
+  mo.init = batch::Initialization::kDeadReckoning;
+  mo.compute_covariance = true;
+  const batch::MapResult map = batch::solveMap(rec, mo);
+  ASSERT_TRUE(map.summary.usable);
+  const estimators::SlamState& s = est.state();
+  EXPECT_LT((s.robot() - map.poses.back().x).norm(), 1e-6);
+  const Eigen::Matrix3d P_map = map.pose_covariances.back();
+  EXPECT_LT((Eigen::Matrix3d(s.robotCov()) - P_map).norm(), 1e-4 * P_map.norm());
+  ASSERT_EQ(s.landmarkCount(), static_cast<int>(map.landmarks.size()));
+  for (int slot = 0; slot < s.landmarkCount(); ++slot) {
+    const int id = s.idAt(slot);
+    EXPECT_LT((s.landmark(slot) - map.landmarks.at(id)).norm(), 1e-6) << "landmark " << id;
+    const Eigen::Matrix2d C = map.landmark_covariances.at(id);
+    EXPECT_LT((Eigen::Matrix2d(s.landmarkCov(slot)) - C).norm(), 1e-4 * C.norm()) << id;
+  }
 }
 
 TEST(IsamLike, NeesIsFiniteAndCovarianceIsTheJointMarginal) {

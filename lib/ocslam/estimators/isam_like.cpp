@@ -231,9 +231,9 @@ void IsamLike::fullSolve() {
   so.sparse_linear_algebra_library_type = ceres::SUITE_SPARSE;
   so.max_num_iterations = isam_.full_iterations;
   so.num_threads = 1;
-  so.function_tolerance = 1e-10;
+  so.function_tolerance = 1e-12;
   so.gradient_tolerance = 1e-12;
-  so.parameter_tolerance = 1e-10;
+  so.parameter_tolerance = 1e-12;
   so.logging_type = ceres::SILENT;
   // Continuation on the stiff lateral sigma, as the batch MAP (map_problem.cpp): the incremental
   // steps move poses sideways, which a 1e-6 m lateral sigma makes a ~1e10 initial cost; solving
