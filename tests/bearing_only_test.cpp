@@ -232,8 +232,16 @@ TEST(Table2Scenario, IsTheTableOneCircleWithABearingSensor) {
 
 class EveryEstimatorBearingOnly : public ::testing::TestWithParam<std::string> {};
 
+/// Every filter: isam-like is left out, its batch factors are range-bearing and Cartesian only.
+std::vector<std::string> bearingOnlyEstimators() {
+  std::vector<std::string> names;
+  for (const std::string& n : estimators::estimatorNames())
+    if (n != "isam-like") names.push_back(n);
+  return names;
+}
+
 INSTANTIATE_TEST_SUITE_P(BearingOnly, EveryEstimatorBearingOnly,
-                         ::testing::ValuesIn(estimators::estimatorNames()), [](const auto& info) {
+                         ::testing::ValuesIn(bearingOnlyEstimators()), [](const auto& info) {
                            std::string n = info.param;
                            for (char& c : n)
                              if (c == '-') c = '_';
@@ -363,7 +371,7 @@ TEST(BearingOnlyMonteCarlo, AppRunsTheTable2Scenario) {
   const auto j = nlohmann::json::parse(testing::readFile(dir / "t2.json"));
   EXPECT_EQ(j["scenario"], "table2");
   EXPECT_EQ(j["poses"], 127);  // round(2 pi / 0.05) + 1
-  ASSERT_EQ(j["filters"].size(), estimators::estimatorNames().size());
+  ASSERT_EQ(j["filters"].size(), bearingOnlyEstimators().size());  // "all"
   for (const auto& f : j["filters"]) {
     EXPECT_EQ(f["failed_runs"], 0) << f["name"];
     EXPECT_TRUE(std::isfinite(f["robot_pose_nees"].get<double>())) << f["name"];
