@@ -10,6 +10,7 @@
 
 #include <Eigen/Cholesky>
 #include <Eigen/Core>
+#include <algorithm>
 #include <cstddef>
 #include <type_traits>
 #include <vector>
@@ -72,10 +73,12 @@ int drawSigmaPoints(const Vec& mean, const Mat& cov, const UnscentedWeights& w, 
   return jitter;
 }
 
-/// Unwraps the rows r of Y with bit r set in `angle_rows` around column 0.
+/// Unwraps the rows r of Y with bit r set in `angle_rows` around column 0 (rows 0-31 only: the
+/// mask has 32 bits, and angles sit at the robot's heading and the bearings, near the top).
 template <class Points>
 void unwrapAngleRows(unsigned angle_rows, Points* Y) {
-  for (int r = 0; r < Y->rows(); ++r)
+  const int rows = std::min<int>(static_cast<int>(Y->rows()), 32);
+  for (int r = 0; r < rows; ++r)
     if (angle_rows & (1u << r))
       for (int c = 1; c < Y->cols(); ++c) (*Y)(r, c) = core::unwrapNear((*Y)(r, c), (*Y)(r, 0));
 }
