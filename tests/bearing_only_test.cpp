@@ -370,7 +370,7 @@ TEST(BearingOnlyMonteCarlo, AppRunsTheTable2Scenario) {
   EXPECT_NE(r.output.find("Bearing-only SLAM (Table II scenario)"), std::string::npos);
   const auto j = nlohmann::json::parse(testing::readFile(dir / "t2.json"));
   EXPECT_EQ(j["scenario"], "table2");
-  EXPECT_EQ(j["poses"], 127);  // round(2 pi / 0.05) + 1
+  EXPECT_EQ(j["poses"], 127);                                      // round(2 pi / 0.05) + 1
   ASSERT_EQ(j["filters"].size(), bearingOnlyEstimators().size());  // "all"
   for (const auto& f : j["filters"]) {
     EXPECT_EQ(f["failed_runs"], 0) << f["name"];
