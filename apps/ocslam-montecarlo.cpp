@@ -56,7 +56,8 @@ int main(int argc, char** argv) {
         "csv-dir", po::value(&csv_dir),
         "write per-step curves (RMSE over runs, mean NEES), one CSV per estimator")(
         "gate", po::bool_switch(&mc.estimator.gate), "chi-square gate on innovations")(
-        "health-interval", po::value(&mc.estimator.health_interval)->default_value(100),
+        "health-interval",
+        po::value(&mc.estimator.health_interval)->default_value(mc.estimator.health_interval),
         "full PSD test of the covariance every N steps (cheap checks every step; 0: cheap only)")(
         "shard", po::value(&shard_text),
         "K/N: run only the K-th (1-based) of N contiguous, disjoint slices of the runs "

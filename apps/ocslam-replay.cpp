@@ -77,7 +77,8 @@ int main(int argc, char** argv) {
         "gate", po::bool_switch(&est_opt.gate), "reject outliers by a chi-square Mahalanobis gate")(
         "gate-probability", po::value(&est_opt.gate_probability)->default_value(0.997),
         "probability of the gate's chi-square quantile")(
-        "health-interval", po::value(&est_opt.health_interval)->default_value(100),
+        "health-interval",
+        po::value(&est_opt.health_interval)->default_value(est_opt.health_interval),
         "full PSD test of the covariance every N steps (cheap checks every step; 0: cheap only)")(
         "quiet,q", "print only the table");
     po::variables_map vm;
