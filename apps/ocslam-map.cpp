@@ -14,11 +14,12 @@
 #include "ocslam/app/app_main.h"
 #include "ocslam/app/options.h"
 #include "ocslam/batch/map_problem.h"
+#include "ocslam/replay/map_initial_guess.h"
 #include "ocslam/batch/map_reference.h"
-#include "ocslam/estimators/estimator_factory.h"
+#include "ocslam/registry/estimator_registry.h"
 #include "ocslam/io/atomic_file.h"
 #include "ocslam/io/dataset.h"
-#include "ocslam/io/input_error.h"
+#include "ocslam/core/input_error.h"
 
 namespace po = boost::program_options;
 using namespace ocslam;
@@ -84,7 +85,7 @@ int main(int argc, char** argv) {
     if (init == "dead-reckoning") {
       opt.init = batch::Initialization::kDeadReckoning;
     } else {
-      const auto& names = estimators::estimatorNames();
+      const auto& names = registry::estimatorNames();
       if (std::find(names.begin(), names.end(), init) == names.end())
         throw app::UsageError("unknown --init '" + init + "'");
       opt.init_estimator = init;
@@ -95,7 +96,7 @@ int main(int argc, char** argv) {
       std::replace(list.begin(), list.end(), ',', ' ');
       std::istringstream names_in(list);
       for (std::string name; names_in >> name;) {
-        const auto& names = estimators::estimatorNames();
+        const auto& names = registry::estimatorNames();
         if (name != "dead-reckoning" && std::find(names.begin(), names.end(), name) == names.end())
           throw app::UsageError("unknown --init-fallback '" + name + "'");
         opt.init_fallbacks.push_back(name);
@@ -128,7 +129,7 @@ int main(int argc, char** argv) {
     };
     batch::MapResult result;
     try {
-      result = batch::solveMap(rec, opt);
+      result = replay::solveMapFromGuesses(rec, opt);
     } catch (const batch::InitialGuessError& e) {
       spdlog::error("{}; nothing written", e.what());
       return app::kExitFailure;

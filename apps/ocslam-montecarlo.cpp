@@ -12,7 +12,7 @@
 #include "ocslam/app/app_main.h"
 #include "ocslam/app/options.h"
 #include "ocslam/app/plot.h"
-#include "ocslam/estimators/estimator_factory.h"
+#include "ocslam/registry/estimator_registry.h"
 #include "ocslam/eval/report.h"
 #include "ocslam/io/atomic_file.h"
 #include "ocslam/replay/monte_carlo.h"
@@ -100,7 +100,7 @@ int main(int argc, char** argv) {
       throw app::UsageError("unknown --scenario '" + scenario +
                             "' (expected table1, table2 or indoor)");
     }
-    const auto names = estimators::parseEstimatorList(filters, true);
+    const auto names = registry::parseEstimatorList(filters, true);
     replay::Shard shard;
     if (!shard_text.empty()) {
       try {

@@ -16,7 +16,7 @@
 
 #include "ocslam/app/app_main.h"
 #include "ocslam/app/options.h"
-#include "ocslam/estimators/estimator_factory.h"
+#include "ocslam/registry/estimator_registry.h"
 #include "ocslam/eval/observability.h"
 #include "ocslam/io/atomic_file.h"
 #include "ocslam/io/dataset.h"
@@ -102,7 +102,7 @@ int main(int argc, char** argv) {
       rec.steps.resize(max_poses);
       if (!rec.truth.empty()) rec.truth.resize(max_poses);
     }
-    const auto names = estimators::parseEstimatorList(filters, rec.hasTruth());
+    const auto names = registry::parseEstimatorList(filters, rec.hasTruth());
     const int last = static_cast<int>(rec.steps.size()) - 1;
     std::vector<int> steps = parseSteps(steps_list);
     for (int k : steps)
@@ -129,7 +129,7 @@ int main(int argc, char** argv) {
       spdlog::info("running {} ...", name);
       estimators::EstimatorOptions eo;
       eo.log_jacobians = true;
-      auto est = estimators::makeEstimator(name, eo);
+      auto est = registry::makeEstimator(name, eo);
       // Landmark count per step: the state size when the matrix is cut at that step.
       std::vector<int> landmarks_at(rec.steps.size(), 0);
       std::vector<Eigen::VectorXd> true_state_at(rec.steps.size());

@@ -13,11 +13,11 @@
 #include "ocslam/app/options.h"
 #include "ocslam/app/plot.h"
 #include "ocslam/batch/map_reference.h"
-#include "ocslam/estimators/estimator_factory.h"
+#include "ocslam/registry/estimator_registry.h"
 #include "ocslam/eval/reference.h"
 #include "ocslam/io/atomic_file.h"
 #include "ocslam/io/dataset.h"
-#include "ocslam/io/input_error.h"
+#include "ocslam/core/input_error.h"
 #include "ocslam/io/position_fixes.h"
 #include "ocslam/replay/evaluation.h"
 
@@ -114,7 +114,7 @@ int main(int argc, char** argv) {
     if (!reference_path.empty()) {
       const batch::MapReference ref = batch::loadMapReference(reference_path);
       if (ref.poses.size() < rec.steps.size())
-        throw io::InputError(reference_path, 0,
+        throw core::InputError(reference_path, 0,
                              "expected " + std::to_string(rec.steps.size()) +
                                  " POSE records (one per step of the input), found " +
                                  std::to_string(ref.poses.size()));
@@ -143,7 +143,7 @@ int main(int argc, char** argv) {
       scored = true;
     }
 
-    const auto names = estimators::parseEstimatorList(filters, rec.hasTruth());
+    const auto names = registry::parseEstimatorList(filters, rec.hasTruth());
     if (!plot_dir.empty()) {
       std::filesystem::create_directories(plot_dir);
       if (out_dir.empty()) out_dir = plot_dir;

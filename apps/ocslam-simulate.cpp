@@ -13,7 +13,7 @@
 #include <string>
 
 #include "ocslam/io/corner_log.h"
-#include "ocslam/io/input_error.h"
+#include "ocslam/core/input_error.h"
 #include "ocslam/sim/simulator.h"
 
 namespace po = boost::program_options;
@@ -100,9 +100,9 @@ int main(int argc, char** argv) {
               << recording.measurementCount() << " measurements, "
               << recording.truth_landmarks.size() << " landmarks (" << recording.known.size()
               << " KNOWN)\n";
-  } catch (const ocslam::io::InputError& e) {
+  } catch (const ocslam::core::InputError& e) {
     std::cerr << e.what() << "\n";
-    return ocslam::io::kExitBadInput;
+    return ocslam::core::kExitBadInput;
   } catch (const std::invalid_argument& e) {
     std::cerr << "ocslam-simulate: " << e.what() << "\n";
     return kExitBadOptions;

@@ -14,7 +14,7 @@
 #include <memory>
 #include <string>
 
-#include "ocslam/estimators/estimator_factory.h"
+#include "ocslam/registry/estimator_registry.h"
 #include "ocslam/io/victoria_park_isam.h"
 #include "perf_common.h"
 
@@ -73,7 +73,7 @@ void BM_ThreadCpuClock(benchmark::State& state) {
 
 void BM_VictoriaParkLoop(benchmark::State& state, const std::string& name) {
   static const core::Recording rec = io::loadVictoriaParkGraph(perf::victoriaParkPath(), {});
-  auto est = estimators::makeEstimator(name, {});
+  auto est = registry::makeEstimator(name, {});
   for (auto _ : state) benchmark::DoNotOptimize(perf::runLoop(rec, *est).cpu_s);
 }
 

@@ -27,7 +27,7 @@
 #include <vector>
 
 #include "ocslam/app/app_main.h"
-#include "ocslam/estimators/estimator_factory.h"
+#include "ocslam/registry/estimator_registry.h"
 #include "ocslam/io/victoria_park_isam.h"
 #include "ocslam/replay/replay_engine.h"
 #include "perf_common.h"
@@ -94,7 +94,7 @@ int memoryChild(const Options& opt) {
   std::vector<std::string> names = perf::constantSizeEstimators();
   if (opt.vp_full) names.push_back("full-ukf");
   for (const std::string& name : names) {
-    auto est = estimators::makeEstimator(name, {});
+    auto est = registry::makeEstimator(name, {});
     const double wall0 = perf::wallSeconds();
     const double budget = name == "full-ukf" ? opt.vp_full_budget_s : 1e30;
     struct OverBudget {
@@ -181,7 +181,7 @@ VictoriaResult runVictoria(const Options& opt) {
   // Warm-up, and the state size of every update (the same for every estimator: no gate).
   std::vector<int> dims;
   for (const std::string& name : names) {
-    auto est = estimators::makeEstimator(name, {});
+    auto est = registry::makeEstimator(name, {});
     const perf::LoopRun run = perf::runLoop(rec, *est, true);
     if (dims.empty()) {
       dims = run.update_dims;
@@ -201,7 +201,7 @@ VictoriaResult runVictoria(const Options& opt) {
     // Rotate the order each round, so no estimator always runs after the same one.
     for (std::size_t i = 0; i < names.size(); ++i) {
       const std::string& name = names[(i + r) % names.size()];
-      auto est = estimators::makeEstimator(name, {});
+      auto est = registry::makeEstimator(name, {});
       loop[name].push_back(perf::runLoop(rec, *est).cpu_s);
       rep[name].push_back(replay::replay(rec, *est).cpu_time_s);
     }

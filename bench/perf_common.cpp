@@ -9,7 +9,7 @@
 #include <cstdlib>
 #include <stdexcept>
 
-#include "ocslam/estimators/estimator_factory.h"
+#include "ocslam/registry/estimator_registry.h"
 #include "ocslam/estimators/slam_state.h"
 #include "ocslam/sim/simulator.h"
 
@@ -156,7 +156,7 @@ core::Recording scalingRecording(int landmarks) {
 
 std::unique_ptr<estimators::Estimator> preparedEstimator(const std::string& name,
                                                          const core::Recording& recording) {
-  auto est = estimators::makeEstimator(name, {});
+  auto est = registry::makeEstimator(name, {});
   est->reset(recording);
   for (const core::Observation& obs : recording.steps.at(0).observations) est->observe(obs);
   if (est->state().landmarkCount() != static_cast<int>(recording.steps[0].observations.size()))

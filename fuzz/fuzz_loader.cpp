@@ -1,6 +1,6 @@
 // libFuzzer entry point of one loader; fuzz/CMakeLists.txt builds it once per loader with
 // OCSLAM_FUZZ_TARGET set to the fuzz::Target enumerator (kCornerLog, kVictoriaIsam, ...).
-// A finding is a crash, a sanitizer report, an exception other than io::InputError escaping, or
+// A finding is a crash, a sanitizer report, an exception other than core::InputError escaping, or
 // a broken loader promise (fuzz/loader_fuzz.h), which aborts with its description.
 
 #include <stdlib.h>

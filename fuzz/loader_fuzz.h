@@ -5,9 +5,9 @@
 // The promise of every loader: it either returns data an estimator can use -- finite numbers,
 // strictly increasing step times with finite steps between them, covariances that are finite,
 // symmetric and positive definite with normal (not subnormal) variances -- or it throws
-// io::InputError naming the input file (or its folder) and a line within it (0 for the whole
+// core::InputError naming the input file (or its folder) and a line within it (0 for the whole
 // file). Any other outcome is a finding: runInput returns its description, or an exception
-// other than io::InputError escapes.
+// other than core::InputError escapes.
 //
 // Folder formats (Victoria Park raw, MRCLAM): the first byte of the input chooses the file it
 // replaces; the other files of the folder are the tiny valid ones below.
@@ -29,7 +29,7 @@
 #include "ocslam/batch/map_reference.h"
 #include "ocslam/core/angles.h"
 #include "ocslam/io/dataset.h"
-#include "ocslam/io/input_error.h"
+#include "ocslam/core/input_error.h"
 
 namespace ocslam::fuzz {
 
@@ -214,7 +214,7 @@ inline std::string checkDataset(const io::Dataset& d) {
 
 /// "" if `e` names `file` (or another file of `folder`, or the folder itself) and a line within
 /// `content` (the line after the last one for errors at the end of the file).
-inline std::string checkInputError(const io::InputError& e, const std::string& file,
+inline std::string checkInputError(const core::InputError& e, const std::string& file,
                                    std::string_view content, const std::string& folder = "") {
   const std::string what = e.what();
   const std::string prefix =
@@ -241,7 +241,7 @@ inline std::string loadFile(const std::string& path, io::DatasetFormat format,
                             std::string_view content, const io::DatasetOptions& options = {}) {
   try {
     return checkDataset(io::loadDataset(path, format, options));
-  } catch (const io::InputError& e) {
+  } catch (const core::InputError& e) {
     return checkInputError(e, path, content);
   }
 }
@@ -250,7 +250,7 @@ inline std::string loadFile(const std::string& path, io::DatasetFormat format,
 
 /// Runs `data` through the loader of `target` (format detection included, as the apps do it).
 /// Returns "" when the loader kept its promise, else the broken promise. Exceptions other than
-/// io::InputError propagate (they are findings too).
+/// core::InputError propagate (they are findings too).
 inline std::string runInput(Target target, Workspace& ws, const std::uint8_t* data,
                             std::size_t size) {
   std::string_view in(reinterpret_cast<const char*>(data), size);
@@ -261,7 +261,7 @@ inline std::string runInput(Target target, Workspace& ws, const std::uint8_t* da
       writeBytes(path, in);
       try {
         io::detectDatasetFormat(path);
-      } catch (const io::InputError& e) {
+      } catch (const core::InputError& e) {
         bad = checkInputError(e, path, in);
       }
       if (bad.empty()) bad = detail::loadFile(path, io::DatasetFormat::kCornerLog, in);
@@ -296,7 +296,7 @@ inline std::string runInput(Target target, Workspace& ws, const std::uint8_t* da
         try {
           bad = checkDataset(io::loadDataset(
               dir, raw ? io::DatasetFormat::kVictoriaRaw : io::DatasetFormat::kMrclam, options));
-        } catch (const io::InputError& e) {
+        } catch (const core::InputError& e) {
           bad = checkInputError(e, path, in, dir);
         }
       }
@@ -307,7 +307,7 @@ inline std::string runInput(Target target, Workspace& ws, const std::uint8_t* da
       writeBytes(path, in);
       try {
         bad = checkReference(batch::loadMapReference(path));
-      } catch (const io::InputError& e) {
+      } catch (const core::InputError& e) {
         bad = checkInputError(e, path, in);
       }
       break;

@@ -14,7 +14,7 @@
 #include "ocslam/estimators/constant_size_ukf.h"
 #include "ocslam/estimators/delayed_initializer.h"
 #include "ocslam/estimators/ekf.h"
-#include "ocslam/estimators/estimator_factory.h"
+#include "ocslam/registry/estimator_registry.h"
 #include "ocslam/eval/observability.h"
 #include "ocslam/models/range_bearing_model.h"
 #include "ocslam/models/unicycle_model.h"
@@ -235,7 +235,7 @@ class EveryEstimatorBearingOnly : public ::testing::TestWithParam<std::string> {
 /// Every filter: isam-like is left out, its batch factors are range-bearing and Cartesian only.
 std::vector<std::string> bearingOnlyEstimators() {
   std::vector<std::string> names;
-  for (const std::string& n : estimators::estimatorNames())
+  for (const std::string& n : registry::estimatorNames())
     if (n != "isam-like") names.push_back(n);
   return names;
 }
@@ -250,7 +250,7 @@ INSTANTIATE_TEST_SUITE_P(BearingOnly, EveryEstimatorBearingOnly,
 
 TEST_P(EveryEstimatorBearingOnly, CovarianceStaysFinitePositiveSemidefinite) {
   const core::Recording rec = sim::simulate(shortTable2(2), 11);
-  auto est = estimators::makeEstimator(GetParam(), {});
+  auto est = registry::makeEstimator(GetParam(), {});
   int bad_steps = 0;
   replay::replay(rec, *est, [&](int k, const estimators::SlamState& s) {
     const Eigen::MatrixXd P = s.cov();
@@ -299,7 +299,7 @@ TEST(BearingOnlyObservability, OcVariantsKeepTheThreeDimensionalNullspace) {
   for (const auto& [name, dim] : expected) {
     estimators::EstimatorOptions opt;
     opt.log_jacobians = true;
-    auto est = estimators::makeEstimator(name, opt);
+    auto est = registry::makeEstimator(name, opt);
     replay::replay(rec, *est);
     const Eigen::MatrixXd M =
         eval::observabilityMatrix(est->jacobianLog(), est->state().landmarkCount());
@@ -315,7 +315,7 @@ TEST(BearingOnlyObservability, OcVariantsKeepTheThreeDimensionalNullspace) {
   // The Std-UKF's inferred Jacobians leave no unobservable direction.
   estimators::EstimatorOptions opt;
   opt.log_jacobians = true;
-  auto std_ukf = estimators::makeEstimator("std-ukf", opt);
+  auto std_ukf = registry::makeEstimator("std-ukf", opt);
   replay::replay(rec, *std_ukf);
   const eval::NullspaceAnalysis a = eval::analyzeNullspace(
       eval::observabilityMatrix(std_ukf->jacobianLog(), std_ukf->state().landmarkCount()));

@@ -9,7 +9,7 @@
 #include <vector>
 
 #include "ocslam/core/angles.h"
-#include "ocslam/io/input_error.h"
+#include "ocslam/core/input_error.h"
 #include "ocslam/models/range_bearing_model.h"
 #include "ocslam/models/unicycle_model.h"
 #include "ocslam/sim/simulator.h"
@@ -265,7 +265,7 @@ TEST(CornerLog, WriterRejectsWhatTheFormatCannotHold) {
 
 TEST(CornerLog, MissingFileIsInputError) {
   TempDir dir;
-  EXPECT_THROW(io::loadCornerLog(dir / "does-not-exist.clog"), io::InputError);
+  EXPECT_THROW(io::loadCornerLog(dir / "does-not-exist.clog"), core::InputError);
 }
 
 // ---- every error case: "file:LINE: what was expected" ---------------------------------------
@@ -378,7 +378,7 @@ TEST(CornerLogErrors, EveryBadLogNamesFileLineAndWhatWasExpected) {
     try {
       io::loadCornerLog(path);
       ADD_FAILURE() << "loaded without error";
-    } catch (const io::InputError& e) {
+    } catch (const core::InputError& e) {
       const std::string message = e.what();
       EXPECT_EQ(e.line(), bad.line) << message;
       EXPECT_EQ(message.rfind(path + ":" + std::to_string(bad.line) + ": ", 0), 0u) << message;
@@ -401,7 +401,7 @@ TEST(CornerLogErrors, CrlfFilesReportTheSameLines) {
   try {
     io::loadCornerLog(dir / "crlf.clog");
     FAIL() << "loaded without error";
-  } catch (const io::InputError& e) {
+  } catch (const core::InputError& e) {
     EXPECT_EQ(e.line(), 5) << e.what();
   }
 }

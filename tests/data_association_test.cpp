@@ -13,7 +13,7 @@
 #include <vector>
 
 #include "ocslam/association/data_associator.h"
-#include "ocslam/estimators/estimator_factory.h"
+#include "ocslam/registry/estimator_registry.h"
 #include "ocslam/estimators/slam_state.h"
 #include "ocslam/io/victoria_park_raw.h"
 #include "ocslam/models/range_bearing_model.h"
@@ -262,10 +262,10 @@ TEST(DataAssociationReplay, SimulatedCircleRecoversTheCorrespondencesForEveryEst
   ASSERT_GT(clutter, 500);
   const int true_landmarks = static_cast<int>(rec.truth_landmarks.size());
 
-  for (const std::string& name : estimators::estimatorNames()) {
+  for (const std::string& name : registry::estimatorNames()) {
     if (name == "ideal-ekf") continue;  // needs the true landmark of every id
     SCOPED_TRACE(name);
-    auto est = estimators::makeEstimator(name, {});
+    auto est = registry::makeEstimator(name, {});
     DataAssociator assoc;
     replay::ReplayOptions options;
     options.associator = &assoc;
@@ -334,7 +334,7 @@ TEST(DataAssociationReplay, TheOcEkfGetsThePredictedIdsOfTheNextPose) {
   const core::Recording rec = strippedCircleWithClutter(&truth_ids, &clutter);
   core::Pose2 final_pose[2];
   for (int predict = 0; predict < 2; ++predict) {
-    auto est = estimators::makeEstimator("oc-ekf", {});
+    auto est = registry::makeEstimator("oc-ekf", {});
     DataAssociator assoc;
     replay::ReplayOptions options;
     options.associator = &assoc;
@@ -349,7 +349,7 @@ TEST(DataAssociationReplay, WithoutAnAssociatorUnassociatedObservationsAreSkippe
   std::vector<int> truth_ids;
   int clutter = 0;
   const core::Recording rec = strippedCircleWithClutter(&truth_ids, &clutter);
-  auto est = estimators::makeEstimator("oc-ekf", {});
+  auto est = registry::makeEstimator("oc-ekf", {});
   const replay::ReplayResult res = replay::replay(rec, *est);
   EXPECT_FALSE(res.associated);
   EXPECT_TRUE(res.final_map.empty());
@@ -369,7 +369,7 @@ TEST(DataAssociationReplay, VictoriaParkRawFirst300Frames) {
 
   for (const std::string name : {"oc-ekf", "oc-ukf"}) {
     SCOPED_TRACE(name);
-    auto est = estimators::makeEstimator(name, {});
+    auto est = registry::makeEstimator(name, {});
     DataAssociator assoc;
     replay::ReplayOptions options;
     options.associator = &assoc;

@@ -12,7 +12,7 @@
 #include <string>
 
 #include "ocslam/core/angles.h"
-#include "ocslam/io/input_error.h"
+#include "ocslam/core/input_error.h"
 #include "ocslam/io/mrclam.h"
 #include "ocslam/io/victoria_park_isam.h"
 #include "ocslam/io/victoria_park_raw.h"
@@ -49,13 +49,13 @@ Eigen::MatrixXd numericJacobian(const std::function<Eigen::VectorXd(const Eigen:
   return J;
 }
 
-Eigen::VectorXd incrementVector(const models::MotionModel& m, const ControlVec& o, double dt) {
-  const models::BodyIncrement inc = m.increment(o, dt);
+Eigen::VectorXd incrementVector(const core::MotionModel& m, const ControlVec& o, double dt) {
+  const core::BodyIncrement inc = m.increment(o, dt);
   return Eigen::Vector3d(inc.d.x(), inc.d.y(), inc.dphi);
 }
 
 /// Relative agreement of the analytic increment Jacobian with central differences (1e-6).
-void expectIncrementJacobian(const models::MotionModel& model, const ControlVec& o, double dt) {
+void expectIncrementJacobian(const core::MotionModel& model, const ControlVec& o, double dt) {
   const Eigen::MatrixXd analytic = model.incrementJacobian(o, dt);
   const Eigen::MatrixXd numeric = numericJacobian(
       [&](const Eigen::VectorXd& v) { return incrementVector(model, ControlVec(v), dt); },
@@ -87,7 +87,7 @@ TEST(RelativePoseModel, IncrementIsTheControlAndSe2Composition) {
   EXPECT_EQ(model.name(), "relative-pose");
   ControlVec o(3);
   o << 0.3, -0.1, 0.05;
-  const models::BodyIncrement a = model.increment(o, 0.1), b = model.increment(o, 7.0);
+  const core::BodyIncrement a = model.increment(o, 0.1), b = model.increment(o, 7.0);
   EXPECT_EQ(a.d, Eigen::Vector2d(0.3, -0.1));
   EXPECT_EQ(a.dphi, 0.05);
   EXPECT_EQ(b.d, a.d);  // dt is ignored
@@ -138,7 +138,7 @@ TEST(AckermannModel, MatchesTheGuivantNebotWorldFrameEquations) {
 
   // Straight ahead: no turn, the laser moves with the encoder speed.
   o << 3.0, 0.0;
-  const models::BodyIncrement straight = model.increment(o, 0.5);
+  const core::BodyIncrement straight = model.increment(o, 0.5);
   EXPECT_NEAR(straight.d.x(), 1.5, 1e-15);
   EXPECT_EQ(straight.d.y(), 0.0);
   EXPECT_EQ(straight.dphi, 0.0);
@@ -165,7 +165,7 @@ void expectInputError(const std::function<void()>& load, const std::string& name
   try {
     load();
     ADD_FAILURE() << "no InputError, expected one at " << where;
-  } catch (const io::InputError& e) {
+  } catch (const core::InputError& e) {
     EXPECT_NE(std::string(e.what()).find(where), std::string::npos)
         << "message '" << e.what() << "' does not contain '" << where << "'";
   }
@@ -347,7 +347,7 @@ TEST(VictoriaParkGraphLoader, MalformedInputsNameFileAndLine) {
     options.noise = c.noise;
     expectInputError([&] { io::loadVictoriaParkGraph(dir / name, options); }, name, c.line);
   }
-  EXPECT_THROW(io::loadVictoriaParkGraph(dir / "missing.txt"), io::InputError);
+  EXPECT_THROW(io::loadVictoriaParkGraph(dir / "missing.txt"), core::InputError);
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -588,10 +588,10 @@ TEST(MrclamLoader, MalformedInputsNameFileAndLine) {
   TempDir dir;
   writeSmallMrclam(dir);
   std::filesystem::remove(dir / "Robot1_Odometry.dat");
-  EXPECT_THROW(io::loadMrclam(dir.path()), io::InputError);
+  EXPECT_THROW(io::loadMrclam(dir.path()), core::InputError);
   io::MrclamOptions options;
   options.robot = 6;
-  EXPECT_THROW(io::loadMrclam(dir.path(), options), io::InputError);
+  EXPECT_THROW(io::loadMrclam(dir.path(), options), core::InputError);
 }
 
 // ---------------------------------------------------------------------------------------------

@@ -8,7 +8,7 @@
 #include <Eigen/Eigenvalues>
 #include <cstring>
 
-#include "ocslam/estimators/estimator_factory.h"
+#include "ocslam/registry/estimator_registry.h"
 #include "ocslam/replay/evaluation.h"
 #include "ocslam/replay/monte_carlo.h"
 #include "ocslam/sim/simulator.h"
@@ -19,7 +19,7 @@ namespace {
 class EveryEstimator : public ::testing::TestWithParam<std::string> {};
 
 INSTANTIATE_TEST_SUITE_P(Invariants, EveryEstimator,
-                         ::testing::ValuesIn(estimators::estimatorNames()), [](const auto& info) {
+                         ::testing::ValuesIn(registry::estimatorNames()), [](const auto& info) {
                            std::string n = info.param;
                            for (char& c : n)
                              if (c == '-') c = '_';
@@ -30,7 +30,7 @@ TEST_P(EveryEstimator, CovarianceStaysFiniteSymmetricPositiveSemidefinite) {
   sim::CircleScenario sc;
   sc.loops = 2;
   const core::Recording rec = sim::simulate(sc, 11);
-  auto est = estimators::makeEstimator(GetParam(), {});
+  auto est = registry::makeEstimator(GetParam(), {});
   int bad_steps = 0;
   replay::replay(rec, *est, [&](int k, const estimators::SlamState& s) {
     const Eigen::MatrixXd P = s.cov();
@@ -94,7 +94,7 @@ TEST_P(EveryEstimator, RepeatedRunsAreBitIdentical) {
 // 100 000 poses and about 2.3 x 10^5 updates, through the replay's health checks (cheap ones at
 // every step, the full PSD test every 100 steps). No estimator may fail a check or produce a NaN.
 TEST_P(EveryEstimator, HundredThousandStepRunStaysHealthy) {
-  if (estimators::onlyWhenNamed(GetParam()))
+  if (registry::onlyWhenNamed(GetParam()))
     GTEST_SKIP() << GetParam() << " is a smoother whose cost grows with the trajectory (about "
                  << "quadratically); a 10^5-step run would take an hour";
   sim::CircleScenario sc;

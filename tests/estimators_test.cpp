@@ -8,7 +8,7 @@
 #include <random>
 
 #include "ocslam/estimators/constant_size_ukf.h"
-#include "ocslam/estimators/estimator_factory.h"
+#include "ocslam/registry/estimator_registry.h"
 #include "ocslam/estimators/full_state_ukf.h"
 #include "ocslam/estimators/unscented_transform.h"
 #include "ocslam/eval/observability.h"
@@ -146,7 +146,7 @@ TEST(Observability, NullspaceDimensionOfEveryEstimator) {
   for (const auto& [name, dim] : expected) {
     EstimatorOptions opt;
     opt.log_jacobians = true;
-    auto est = estimators::makeEstimator(name, opt);
+    auto est = registry::makeEstimator(name, opt);
     replay::replay(rec, *est);
     const Eigen::MatrixXd M =
         eval::observabilityMatrix(est->jacobianLog(), est->state().landmarkCount());

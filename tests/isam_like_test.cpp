@@ -3,14 +3,15 @@
 // from its newest-pose and landmark marginals. The invariant suite
 // (estimator_invariants_test.cpp) also runs it (PSD covariance, bit-identical repeats).
 
-#include "ocslam/estimators/isam_like.h"
+#include "ocslam/batch/isam_like.h"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 
 #include "ocslam/batch/map_problem.h"
-#include "ocslam/estimators/estimator_factory.h"
+#include "ocslam/replay/map_initial_guess.h"
+#include "ocslam/registry/estimator_registry.h"
 #include "ocslam/eval/truth_metrics.h"
 #include "ocslam/replay/evaluation.h"
 #include "ocslam/replay/replay_engine.h"
@@ -30,9 +31,9 @@ TEST(IsamLike, ZeroNoiseRecordingGivesTheTruth) {
   sc.loops = 1;
   sc.noise = false;
   const core::Recording rec = sim::simulate(sc, 3);
-  estimators::IsamLikeOptions io;
+  batch::IsamLikeOptions io;
   io.resolve_every = 50;
-  estimators::IsamLike est({}, io);
+  batch::IsamLike est({}, io);
   double worst = 0;
   replay::replay(rec, est, [&](int k, const estimators::SlamState& s) {
     worst = std::max(worst, (s.robot().head<2>() - rec.truth[k].head<2>()).norm());
@@ -57,7 +58,7 @@ TEST(IsamLike, EstimateAtStepKIgnoresLaterData) {
     core::Recording spliced = full;
     for (std::size_t i = k + 1; i < spliced.steps.size(); ++i) spliced.steps[i] = other.steps[i];
     auto run_to = [k](const core::Recording& rec) {
-      estimators::IsamLike est({});
+      batch::IsamLike est({});
       std::vector<core::Pose2> poses;
       std::vector<Eigen::Matrix3d> covs;
       replay::replay(rec, est, [&](int step, const estimators::SlamState& s) {
@@ -83,9 +84,9 @@ TEST(IsamLike, ResolvesEveryNSteps) {
   rec.steps.resize(150);
   rec.truth.resize(150);
   for (int n : {1, 37, 100}) {  // 149 re-solves, 4, 1
-    estimators::IsamLikeOptions io;
+    batch::IsamLikeOptions io;
     io.resolve_every = n;
-    estimators::IsamLike est({}, io);
+    batch::IsamLike est({}, io);
     const replay::ReplayResult r = replay::replay(rec, est);
     const int last = static_cast<int>(rec.steps.size()) - 1;
     std::vector<int> expected;
@@ -105,14 +106,14 @@ TEST(IsamLike, FullResolveEveryStepMatchesTheBatchSolutionOfThePrefix) {
   rec.steps.resize(120);
   rec.truth.resize(120);
   rec.steps.back().observations.clear();
-  estimators::IsamLikeOptions io;
+  batch::IsamLikeOptions io;
   io.resolve_every = 1;
-  estimators::IsamLike est({}, io);
+  batch::IsamLike est({}, io);
   replay::replay(rec, est);
   // A second smoother with a different period ends with a full re-solve at the same step
   // (119 = 7 * 17): the two must agree on the newest pose (same optimum of the same problem).
   io.resolve_every = 17;
-  estimators::IsamLike other({}, io);
+  batch::IsamLike other({}, io);
   replay::replay(rec, other);
   EXPECT_LT((est.state().robot() - other.state().robot()).norm(), 1e-5);
   EXPECT_LT((est.state().robotCov() - other.state().robotCov()).norm(),
@@ -127,13 +128,13 @@ TEST(IsamLike, AfterAResolveTheEstimateAndMarginalsAreTheBatchMapOnes) {
   rec.steps.resize(101);
   rec.truth.resize(101);
   rec.steps.back().observations.clear();
-  estimators::IsamLike est({});
+  batch::IsamLike est({});
   replay::replay(rec, est);
   ASSERT_EQ(est.isamCounters().full_solve_steps, std::vector<int>{100});
   batch::MapOptions mo;
   mo.init = batch::Initialization::kDeadReckoning;
   mo.compute_covariance = true;
-  const batch::MapResult map = batch::solveMap(rec, mo);
+  const batch::MapResult map = replay::solveMapFromGuesses(rec, mo);
   ASSERT_TRUE(map.summary.usable);
   const estimators::SlamState& s = est.state();
   EXPECT_LT((s.robot() - map.poses.back().x).norm(), 1e-6);
@@ -160,16 +161,16 @@ TEST(IsamLike, NeesIsFiniteAndCovarianceIsTheJointMarginal) {
   const replay::EstimatorRun ekf = replay::runAndScore(rec, "std-ekf", {});
   EXPECT_LT(s.robot_position_rmse_m, eval::summarizeRun(ekf.errors).robot_position_rmse_m);
   // The covariance is [newest pose; landmarks]' joint marginal: cross terms present.
-  auto est = estimators::makeEstimator("isam-like", {});
+  auto est = registry::makeEstimator("isam-like", {});
   replay::replay(rec, *est);
   const Eigen::MatrixXd P = est->state().cov();
   EXPECT_GT(P.block(0, 3, 3, P.cols() - 3).cwiseAbs().maxCoeff(), 0.0);
 }
 
 TEST(IsamLike, AllLeavesItOutUnlessNamed) {
-  const auto all = estimators::parseEstimatorList("all", true);
+  const auto all = registry::parseEstimatorList("all", true);
   EXPECT_EQ(std::find(all.begin(), all.end(), "isam-like"), all.end());
-  const auto named = estimators::parseEstimatorList("all,isam-like", true);
+  const auto named = registry::parseEstimatorList("all,isam-like", true);
   EXPECT_EQ(named.back(), "isam-like");
 }
 

@@ -9,7 +9,7 @@
 //
 // The mutation test calls the loaders in-process instead (fuzz/loader_fuzz.h, the promise the
 // libFuzzer targets check): thousands of deterministic mutations of the corpus, each of which
-// must either load into valid data or be rejected with io::InputError naming a line of its file.
+// must either load into valid data or be rejected with core::InputError naming a line of its file.
 
 #include <gtest/gtest.h>
 

@@ -14,10 +14,11 @@
 #include <vector>
 
 #include "ocslam/batch/map_problem.h"
+#include "ocslam/replay/map_initial_guess.h"
 #include "ocslam/batch/map_reference.h"
 #include "ocslam/core/angles.h"
 #include "ocslam/io/corner_log.h"
-#include "ocslam/io/input_error.h"
+#include "ocslam/core/input_error.h"
 #include "ocslam/io/victoria_park_isam.h"
 #include "ocslam/models/ackermann_model.h"
 #include "ocslam/models/range_bearing_model.h"
@@ -194,7 +195,7 @@ TEST(MapProblem, RejectsWhatItCannotSolve) {
   EXPECT_THROW(batch::solveMap(rec, batch::deadReckoningGuess(rec), {}), std::invalid_argument);
   batch::MapOptions o;
   o.init_estimator = "no-such-filter";
-  EXPECT_THROW(batch::solveMap(noiseFreeRecording({Motion::kUnicycle, false, "x"}, 5), o),
+  EXPECT_THROW(replay::solveMapFromGuesses(noiseFreeRecording({Motion::kUnicycle, false, "x"}, 5), o),
                std::invalid_argument);
 }
 
@@ -204,11 +205,11 @@ TEST(MapProblem, UnusableFilterGuessFallsBackOrFails) {
   // health check and dead reckoning is solved from.
   core::Recording rec = noiseFreeRecording({Motion::kUnicycle, false, "overflow"}, 30);
   rec.steps[5].Q *= 1e250;
-  const batch::MapInitialGuess ekf = batch::filterInitialGuess(rec, "oc-ekf");
+  const batch::MapInitialGuess ekf = replay::filterInitialGuess(rec, "oc-ekf");
   EXPECT_NE(ekf.problem.find("health check at step"), std::string::npos) << ekf.problem;
   EXPECT_EQ(batch::initialGuessProblem(ekf), ekf.problem);
 
-  const batch::MapResult r = batch::solveMap(rec, batch::MapOptions{});
+  const batch::MapResult r = replay::solveMapFromGuesses(rec, batch::MapOptions{});
   EXPECT_EQ(r.summary.init, "dead-reckoning");
   ASSERT_EQ(r.summary.init_rejected.size(), 2u);
   EXPECT_EQ(r.summary.init_rejected[0].rfind("oc-ekf: ", 0), 0u) << r.summary.init_rejected[0];
@@ -219,9 +220,9 @@ TEST(MapProblem, UnusableFilterGuessFallsBackOrFails) {
 
   batch::MapOptions no_fallback;
   no_fallback.init_fallbacks.clear();
-  EXPECT_THROW(batch::solveMap(rec, no_fallback), batch::InitialGuessError);
+  EXPECT_THROW(replay::solveMapFromGuesses(rec, no_fallback), batch::InitialGuessError);
   no_fallback.init_fallbacks = {"no-such-guess"};
-  EXPECT_THROW(batch::solveMap(rec, no_fallback), std::invalid_argument);
+  EXPECT_THROW(replay::solveMapFromGuesses(rec, no_fallback), std::invalid_argument);
 
   // A guess with a non-finite value is refused by the solve itself.
   batch::MapInitialGuess g = batch::deadReckoningGuess(rec);
@@ -255,7 +256,7 @@ TEST(MapCovariance, OpenChainMatchesLinearPropagation) {
       const core::Step& s = rec.steps[k - 1];
       const double dt = rec.steps[k].t - s.t;
       const Eigen::Matrix3d Phi =
-          models::MotionModel::robotJacobian(rec.truth[k - 1].head<2>(), rec.truth[k].head<2>());
+          core::MotionModel::robotJacobian(rec.truth[k - 1].head<2>(), rec.truth[k].head<2>());
       const ControlJac G = rec.motion->noiseJacobian(rec.truth[k - 1](2), s.control, dt);
       P = Phi * P * Phi.transpose() + G * s.Q * G.transpose();
       const Eigen::Matrix3d& C = r.pose_covariances[k];
@@ -273,7 +274,7 @@ TEST(MapSimulatedIndoor, LandsCloserToTheTruthThanTheOcEkf) {
   sc.loops = 2;
   const core::Recording rec = sim::simulate(sc, 11);
   ASSERT_TRUE(rec.hasTruth());
-  const batch::MapInitialGuess filter = batch::filterInitialGuess(rec, "oc-ekf");
+  const batch::MapInitialGuess filter = replay::filterInitialGuess(rec, "oc-ekf");
   batch::MapOptions o;
   o.compute_covariance = true;
   const batch::MapResult r = batch::solveMap(rec, filter, o);
@@ -317,9 +318,9 @@ TEST(MapVictoriaPark, First500PosesConvergeAndBothSolversAgree) {
   ASSERT_EQ(rec.steps.size(), 500u);
 
   batch::MapOptions o;
-  const batch::MapResult chol = batch::solveMap(rec, o);
+  const batch::MapResult chol = replay::solveMapFromGuesses(rec, o);
   o.solver = batch::LinearSolver::kSparseSchur;
-  const batch::MapResult schur = batch::solveMap(rec, o);
+  const batch::MapResult schur = replay::solveMapFromGuesses(rec, o);
   for (const batch::MapResult* r : {&chol, &schur}) {
     ASSERT_TRUE(r->summary.usable) << r->summary.full_report;
     EXPECT_TRUE(r->summary.converged) << r->summary.brief_report;
@@ -416,7 +417,7 @@ TEST_P(MalformedReference, IsAnInputErrorAtItsLine) {
   try {
     batch::loadMapReference(path);
     FAIL() << "no error for " << GetParam().name;
-  } catch (const io::InputError& e) {
+  } catch (const core::InputError& e) {
     const std::string prefix = path + ":" + std::to_string(GetParam().line) + ": expected";
     EXPECT_EQ(std::string(e.what()).rfind(prefix, 0), 0u) << e.what();
     EXPECT_NE(std::string(e.what()).find(GetParam().says), std::string::npos) << e.what();

@@ -35,7 +35,7 @@ TEST(UnicycleModel, PropagationJacobiansMatchNumericalDifferentiation) {
   const Pose2 x(1.2, -0.5, 2.9);
   const Pose2 x1 = model.propagate(x, o, dt);
   // Phi_R evaluated at (p_k, p_k+1) must equal df/dx_R at the same point.
-  const Eigen::Matrix3d Phi = models::MotionModel::robotJacobian(x.head<2>(), x1.head<2>());
+  const Eigen::Matrix3d Phi = core::MotionModel::robotJacobian(x.head<2>(), x1.head<2>());
   auto fx = [&](const Eigen::VectorXd& v) -> Eigen::VectorXd {
     Pose2 y = model.propagate(v, o, dt);
     y(2) = core::unwrapNear(y(2), x1(2));
@@ -89,7 +89,7 @@ TEST(MeasurementModels, JacobiansMatchNumericalDifferentiation) {
 TEST(MeasurementModels, InverseRecoversTheLandmark) {
   const Pose2 x(-3.0, 2.0, 1.9);
   const Eigen::Vector2d pL(-1.0, 5.5);
-  for (const models::MeasurementModel* m : std::initializer_list<const models::MeasurementModel*>{
+  for (const core::MeasurementModel* m : std::initializer_list<const core::MeasurementModel*>{
            new models::RangeBearingModel(), new models::CartesianModel()}) {
     EXPECT_LT((m->inverse(x, m->predict(x, pL)) - pL).norm(), 1e-12) << m->name();
     delete m;

@@ -13,7 +13,7 @@
 #include <random>
 
 #include "ocslam/estimators/constant_size_ukf.h"
-#include "ocslam/estimators/estimator_factory.h"
+#include "ocslam/registry/estimator_registry.h"
 #include "ocslam/estimators/full_state_ukf.h"
 #include "ocslam/estimators/slam_state.h"
 #include "ocslam/io/victoria_park_isam.h"
@@ -76,7 +76,7 @@ Ut textbookUt(const VectorXd& mean, const MatrixXd& Pxx,
   return ut;
 }
 
-std::vector<int> angleRows(const models::MeasurementModel& model) {
+std::vector<int> angleRows(const core::MeasurementModel& model) {
   std::vector<int> rows;
   for (int r = 0; r < model.dim(); ++r)
     if (model.isAngle(r)) rows.push_back(r);
@@ -253,7 +253,7 @@ class Oracle {
     const int n = static_cast<int>(before.x.size());
     const int slot = est_.state().slotOf(obs.landmark_id);
     const core::Pose2 x_R = before.x.head<3>();
-    const models::MeasurementModel& h = *rec_.measurement;
+    const core::MeasurementModel& h = *rec_.measurement;
     const int m = h.dim();
     // The OC-UKF's U before the update (65).
     Eigen::Matrix<double, 5, 3> U = Eigen::Matrix<double, 5, 3>::Zero();
@@ -406,7 +406,7 @@ TEST_P(EveryConstantSizeEstimator, EveryStepMatchesTheDenseTextbookStepOnACircle
   const core::Recording rec = circleRecording();
   estimators::EstimatorOptions opt;
   opt.log_jacobians = true;
-  auto est = estimators::makeEstimator(GetParam(), opt);
+  auto est = registry::makeEstimator(GetParam(), opt);
   Oracle(rec, *est).run();
 }
 
@@ -420,7 +420,7 @@ TEST_P(EveryConstantSizeEstimator, EveryStepMatchesTheDenseTextbookStepOnVictori
       testing::datasetsDir() + "/victoria_park_isam/victoria_park.txt", vo);
   estimators::EstimatorOptions opt;
   opt.log_jacobians = true;
-  auto est = estimators::makeEstimator(GetParam(), opt);
+  auto est = registry::makeEstimator(GetParam(), opt);
   Oracle(rec, *est).run();
 }
 
@@ -440,7 +440,7 @@ class TextbookEkf {
     const core::Pose2 xr = x_.head<3>();
     const core::Pose2 xn = rec_.motion->propagate(xr, o, dt);
     MatrixXd F = MatrixXd::Identity(n, n);
-    F.topLeftCorner(3, 3) = models::MotionModel::robotJacobian(xr.head<2>(), xn.head<2>());
+    F.topLeftCorner(3, 3) = core::MotionModel::robotJacobian(xr.head<2>(), xn.head<2>());
     MatrixXd G = MatrixXd::Zero(n, o.size());
     G.topRows(3) = rec_.motion->noiseJacobian(xr(2), o, dt);
     P_ = F * P_ * F.transpose() + G * MatrixXd(Q) * G.transpose();
@@ -448,7 +448,7 @@ class TextbookEkf {
     x_.head<3>() = xn;
   }
   void observe(const core::Observation& obs) {
-    const models::MeasurementModel& h = *rec_.measurement;
+    const core::MeasurementModel& h = *rec_.measurement;
     const int n = static_cast<int>(x_.size());
     const core::Pose2 xr = x_.head<3>();
     MeasJacRobot H_R;
@@ -523,7 +523,7 @@ class TextbookFullUkf {
     P_ = 0.5 * (ut.Pyy + ut.Pyy.transpose());
   }
   void observe(const core::Observation& obs) {
-    const models::MeasurementModel& h = *rec_.measurement;
+    const core::MeasurementModel& h = *rec_.measurement;
     const int n = static_cast<int>(x_.size()), m = h.dim();
     const auto it = slot_.find(obs.landmark_id);
     if (it == slot_.end()) {
@@ -573,7 +573,7 @@ class TextbookFullUkf {
 
 template <class Reference>
 void compareWholeRun(const core::Recording& rec, const std::string& name) {
-  auto est = estimators::makeEstimator(name, {});
+  auto est = registry::makeEstimator(name, {});
   est->reset(rec);
   Reference ref(rec);
   for (std::size_t k = 0; k < rec.steps.size(); ++k) {

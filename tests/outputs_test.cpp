@@ -17,7 +17,7 @@
 #include "ocslam/eval/result_table.h"
 #include "ocslam/eval/truth_metrics.h"
 #include "ocslam/io/corner_log.h"
-#include "ocslam/io/input_error.h"
+#include "ocslam/core/input_error.h"
 #include "ocslam/io/trajectory_writer.h"
 #include "ocslam/replay/monte_carlo.h"
 #include "ocslam/replay/monte_carlo_partial.h"
@@ -350,7 +350,7 @@ TEST(ResultTable, MeanAndSampleStdOverRunsPerDatasetAndEstimator) {
   EXPECT_EQ(j["rows"][1]["robot_position_rmse_m"]["n"], 2);
   EXPECT_TRUE(j["rows"][2]["robot_position_rmse_m"]["std"].is_null());
 
-  EXPECT_THROW(eval::aggregateResults({{"x.json", nlohmann::json{{"foo", 1}}}}), io::InputError);
+  EXPECT_THROW(eval::aggregateResults({{"x.json", nlohmann::json{{"foo", 1}}}}), core::InputError);
 }
 
 TEST(ResultTable, AppReadsReplayAndMonteCarloResultsAndReportsBadFiles) {

@@ -28,7 +28,7 @@ core::Recording stepsAt(const std::vector<double>& times) {
 
 TEST(GpsReference, InterpolatesBetweenCloseFixesAndSkipsGaps) {
   const core::Recording rec = stepsAt({0.0, 0.05, 0.15, 1.0, 3.02, 5.0});
-  const std::vector<eval::PositionFix> fixes = {
+  const std::vector<core::PositionFix> fixes = {
       {0.0, 0, 0}, {0.2, 2, 4}, {2.9, 10, 10}, {3.1, 12, 10}, {4.0, 20, 20}};
   const eval::Reference r = eval::gpsReference(rec, fixes, 0.1, 0.5);
   EXPECT_FALSE(r.has_heading);

@@ -8,7 +8,7 @@
 #include <Eigen/Cholesky>
 #include <limits>
 
-#include "ocslam/estimators/estimator_factory.h"
+#include "ocslam/registry/estimator_registry.h"
 #include "ocslam/estimators/unscented_transform.h"
 #include "ocslam/replay/evaluation.h"
 #include "ocslam/sim/simulator.h"

@@ -7,7 +7,7 @@
 #include <iostream>
 
 #include "ocslam/io/atomic_file.h"
-#include "ocslam/io/input_error.h"
+#include "ocslam/core/input_error.h"
 
 namespace ocslam::app {
 namespace {
@@ -27,7 +27,7 @@ int runMain(const std::string& app_name, const std::function<int()>& body) {
   std::signal(SIGTERM, onSignal);
   try {
     return body();
-  } catch (const io::InputError& e) {
+  } catch (const core::InputError& e) {
     std::cerr << e.what() << "\n";
     return kExitUsage;
   } catch (const UsageError& e) {

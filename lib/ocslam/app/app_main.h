@@ -11,7 +11,7 @@ namespace ocslam::app {
 
 constexpr int kExitOk = 0;
 constexpr int kExitFailure = 1;
-constexpr int kExitUsage = 2;  ///< bad options or bad input (same as io::kExitBadInput)
+constexpr int kExitUsage = 2;  ///< bad options or bad input (same as core::kExitBadInput)
 
 /// Thrown for bad command-line usage; runMain prints it with a hint to --help.
 struct UsageError : std::runtime_error {
@@ -19,7 +19,7 @@ struct UsageError : std::runtime_error {
 };
 
 /// Installs the signal handlers, runs `body` and maps exceptions to exit statuses:
-/// io::InputError and UsageError (and Boost.Program_options errors) -> 2 with the message,
+/// core::InputError and UsageError (and Boost.Program_options errors) -> 2 with the message,
 /// anything else -> 1.
 int runMain(const std::string& app_name, const std::function<int()>& body);
 

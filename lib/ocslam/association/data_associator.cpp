@@ -8,7 +8,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "ocslam/eval/chi_square.h"
+#include "ocslam/core/chi_square.h"
 
 namespace ocslam::association {
 namespace {
@@ -33,9 +33,9 @@ DataAssociator::DataAssociator(AssociatorOptions options) : options_(options) {
   const int max_dof = kMaxMeasurementDim * o.jcbb_max_observations;
   gate_by_dof_.assign(max_dof + 1, 0.0);
   for (int dof = 1; dof <= max_dof; ++dof)
-    gate_by_dof_[dof] = eval::chiSquareQuantile(o.gate_probability, dof);
+    gate_by_dof_[dof] = core::chiSquareQuantile(o.gate_probability, dof);
   for (int dof = 1; dof <= kMaxMeasurementDim; ++dof)
-    new_threshold_[dof] = eval::chiSquareQuantile(o.new_landmark_probability, dof);
+    new_threshold_[dof] = core::chiSquareQuantile(o.new_landmark_probability, dof);
 
   jc_L_.setZero(max_dof, max_dof);
   jc_y_.setZero(max_dof);
@@ -54,7 +54,7 @@ void DataAssociator::reset() {
 double DataAssociator::threshold(int dof) const { return gate_by_dof_[dof]; }
 
 void DataAssociator::linearizeLandmarks(const estimators::SlamState& state,
-                                        const models::MeasurementModel& model,
+                                        const core::MeasurementModel& model,
                                         const RobotPrediction& robot) {
   robot_ = robot;
   m_ = model.dim();
@@ -75,7 +75,7 @@ void DataAssociator::linearizeLandmarks(const estimators::SlamState& state,
   }
 }
 
-void DataAssociator::computeDistances(const models::MeasurementModel& model,
+void DataAssociator::computeDistances(const core::MeasurementModel& model,
                                       const std::vector<core::Observation>& frame) {
   const int n_obs = static_cast<int>(frame.size());
   const int landmarks = static_cast<int>(lin_.size());
@@ -188,7 +188,7 @@ void DataAssociator::searchJcbb(int level, int pairs, double d2) {
 }
 
 bool DataAssociator::pairJointCompatibility(const estimators::SlamState& state,
-                                            const models::MeasurementModel& model,
+                                            const core::MeasurementModel& model,
                                             const std::vector<core::Observation>& frame) {
   const int n_obs = static_cast<int>(frame.size());
   // Observations with at least one individually compatible landmark, in frame order, and their
@@ -233,7 +233,7 @@ void DataAssociator::confirm(core::Observation& obs, int index) {
   ++counters_.new_landmarks;
 }
 
-void DataAssociator::handleNewcomers(const core::Pose2& x_R, const models::MeasurementModel& model,
+void DataAssociator::handleNewcomers(const core::Pose2& x_R, const core::MeasurementModel& model,
                                      std::vector<core::Observation>& frame) {
   // Candidates whose window has passed are clutter.
   const std::size_t before = candidates_.size();
@@ -344,7 +344,7 @@ void DataAssociator::handleNewcomers(const core::Pose2& x_R, const models::Measu
 }
 
 void DataAssociator::associate(const estimators::SlamState& state,
-                               const models::MeasurementModel& model,
+                               const core::MeasurementModel& model,
                                std::vector<core::Observation>& frame) {
   if (!model.invertible())
     throw std::invalid_argument("data association needs an invertible measurement model (" +
@@ -389,7 +389,7 @@ void DataAssociator::associate(const estimators::SlamState& state,
 }
 
 void DataAssociator::predictIds(const estimators::SlamState& state,
-                                const models::MeasurementModel& model, const RobotPrediction& robot,
+                                const core::MeasurementModel& model, const RobotPrediction& robot,
                                 const std::vector<core::Observation>& frame,
                                 std::vector<int>* ids) {
   linearizeLandmarks(state, model, robot);

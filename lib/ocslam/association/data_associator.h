@@ -46,7 +46,7 @@
 #include "ocslam/core/recording.h"
 #include "ocslam/core/types.h"
 #include "ocslam/estimators/slam_state.h"
-#include "ocslam/models/measurement_model.h"
+#include "ocslam/core/measurement_model.h"
 
 namespace ocslam::association {
 
@@ -112,13 +112,13 @@ class DataAssociator {
 
   /// Associates one frame against `state` (the estimator's state at the frame's pose, before
   /// its updates); see the file comment for what it does to `frame`.
-  void associate(const estimators::SlamState& state, const models::MeasurementModel& model,
+  void associate(const estimators::SlamState& state, const core::MeasurementModel& model,
                  std::vector<core::Observation>& frame);
 
   /// Ids of the mapped landmarks the frame would be paired with (nearest neighbour, no
   /// candidates, no counters) against the state with its robot replaced by `robot`: a guess of
   /// the next pose's landmarks before propagating (the OC-EKF's propagation needs them).
-  void predictIds(const estimators::SlamState& state, const models::MeasurementModel& model,
+  void predictIds(const estimators::SlamState& state, const core::MeasurementModel& model,
                   const RobotPrediction& robot, const std::vector<core::Observation>& frame,
                   std::vector<int>* ids);
 
@@ -156,21 +156,21 @@ class DataAssociator {
     }
   };
 
-  void linearizeLandmarks(const estimators::SlamState& state, const models::MeasurementModel& model,
+  void linearizeLandmarks(const estimators::SlamState& state, const core::MeasurementModel& model,
                           const RobotPrediction& robot);
   /// min_d2_ and the individually compatible pairings (sorted).
-  void computeDistances(const models::MeasurementModel& model,
+  void computeDistances(const core::MeasurementModel& model,
                         const std::vector<core::Observation>& frame);
   void pairNearestNeighbour(int landmarks);
   /// Returns false (leaving pairing_ untouched) when the frame is too large or the budget ran out.
   bool pairJointCompatibility(const estimators::SlamState& state,
-                              const models::MeasurementModel& model,
+                              const core::MeasurementModel& model,
                               const std::vector<core::Observation>& frame);
   void searchJcbb(int level, int pairs, double d2);
   /// Extends the joint factorisation by (obs, slot) at block `pairs`; false if not positive.
   bool extendJoint(int pairs, int obs, int slot, double d2, double* d2_new);
   MeasCov crossCovariance(int slot_a, int slot_b) const;
-  void handleNewcomers(const core::Pose2& x_R, const models::MeasurementModel& model,
+  void handleNewcomers(const core::Pose2& x_R, const core::MeasurementModel& model,
                        std::vector<core::Observation>& frame);
   void confirm(core::Observation& obs, int index);
   double threshold(int dof) const;
@@ -200,7 +200,7 @@ class DataAssociator {
 
   // JCBB workspace.
   const estimators::SlamState* jc_state_ = nullptr;
-  const models::MeasurementModel* jc_model_ = nullptr;
+  const core::MeasurementModel* jc_model_ = nullptr;
   const std::vector<core::Observation>* jc_frame_ = nullptr;
   std::vector<int> jc_order_;                  ///< observations with compatible landmarks
   std::vector<int> jc_cursor_;                 ///< per observation: bucket bounds, then fill cursor

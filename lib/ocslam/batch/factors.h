@@ -16,7 +16,7 @@
 #include "ocslam/core/angles.h"
 #include "ocslam/core/pose2.h"
 #include "ocslam/core/recording.h"
-#include "ocslam/models/motion_model.h"
+#include "ocslam/core/motion_model.h"
 #include "ocslam/models/range_bearing_model.h"
 
 namespace ocslam::batch {
@@ -63,7 +63,7 @@ Eigen::Matrix<T, 2, 1> toBodyFrame(const T& phi, const Eigen::Matrix<T, 2, 1>& v
 /// or, for a direction no control noise reaches (lambda_n below lateral_sigma^2: the unicycle's
 /// and the car's lateral motion), sigma_n = the shared stiff sigma of the current stage.
 struct OdometryFactor {
-  OdometryFactor(const models::BodyIncrement& increment, const Eigen::Matrix3d& V,
+  OdometryFactor(const core::BodyIncrement& increment, const Eigen::Matrix3d& V,
                  const Eigen::Vector3d& lambda, double degenerate_below, const double* stiff)
       : d_(increment.d), dphi_(increment.dphi), V_(V), stiff_sigma_(stiff) {
     for (int n = 0; n < 3; ++n) {
@@ -174,7 +174,7 @@ struct StartPrior {
 /// eigenbasis of D Q D^T (see OdometryFactor). Throws std::invalid_argument if that covariance
 /// is not finite (message: `what` + " is not finite"). `stiff` is the stiff sigma the factor reads
 /// at every evaluation.
-inline OdometryFactor* makeOdometryFactor(const models::MotionModel& motion, const ControlVec& o,
+inline OdometryFactor* makeOdometryFactor(const core::MotionModel& motion, const ControlVec& o,
                                           const ControlCov& Q, double dt, double lateral_sigma,
                                           const double* stiff, const std::string& what) {
   const ControlJac D = motion.incrementJacobian(o, dt);

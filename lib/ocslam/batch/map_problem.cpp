@@ -14,10 +14,7 @@
 
 #include "ocslam/batch/factors.h"
 #include "ocslam/core/angles.h"
-#include "ocslam/estimators/estimator_factory.h"
-#include "ocslam/estimators/state_health.h"
 #include "ocslam/models/range_bearing_model.h"
-#include "ocslam/replay/replay_engine.h"
 
 namespace ocslam::batch {
 namespace {
@@ -55,7 +52,10 @@ class ProgressCallback final : public ceres::IterationCallback {
   const std::function<void(const IterationInfo&)>& f_;
 };
 
-void validate(const core::Recording& rec, const MapOptions& o) {
+
+}  // namespace
+
+void validateMapProblem(const core::Recording& rec, const MapOptions& o) {
   if (rec.steps.empty()) throw std::invalid_argument("batch MAP: the recording has no steps");
   if (!rec.motion || !rec.measurement)
     throw std::invalid_argument("batch MAP: the recording has no motion or measurement model");
@@ -66,16 +66,7 @@ void validate(const core::Recording& rec, const MapOptions& o) {
   if (!(o.lateral_sigma > 0.0)) throw std::invalid_argument("batch MAP: lateral_sigma <= 0");
   if (!(o.lateral_sigma_step > 1.0))
     throw std::invalid_argument("batch MAP: lateral_sigma_step must be > 1");
-  const auto& names = estimators::estimatorNames();
-  std::vector<std::string> guesses = o.init_fallbacks;
-  if (o.init == Initialization::kFilter) guesses.push_back(o.init_estimator);
-  for (const std::string& g : guesses)
-    if (g != "dead-reckoning" && std::find(names.begin(), names.end(), g) == names.end())
-      throw std::invalid_argument("batch MAP: unknown initial guess '" + g +
-                                  "' (dead-reckoning or an estimator name)");
 }
-
-}  // namespace
 
 const char* linearSolverName(LinearSolver solver) {
   return solver == LinearSolver::kSparseSchur ? "sparse-schur" : "sparse-normal-cholesky";
@@ -102,28 +93,6 @@ core::Recording firstSteps(const core::Recording& recording, int max_poses) {
   return out;
 }
 
-MapInitialGuess filterInitialGuess(const core::Recording& recording, const std::string& name) {
-  const auto estimator = estimators::makeEstimator(name, estimators::EstimatorOptions{});
-  replay::ReplayOptions replay_options;
-  const int last_step = static_cast<int>(recording.steps.size()) - 1;
-  std::string failure;
-  replay_options.on_step = [&](int step, const estimators::SlamState& state) {
-    if (!failure.empty()) return;
-    const int interval = estimators::EstimatorOptions{}.health_interval;
-    const bool full = (interval > 0 && step % interval == 0) || step == last_step;
-    if (const auto why = estimators::checkStateHealth(state, full))
-      failure = name + " failed the state health check at step " + std::to_string(step) + " (" +
-                *why + ")";
-  };
-  const replay::ReplayResult run = replay::replay(recording, *estimator, replay_options);
-  MapInitialGuess guess;
-  guess.poses.reserve(run.trajectory.size());
-  for (const replay::StepEstimate& s : run.trajectory) guess.poses.push_back(s.x);
-  for (const auto& [id, m] : run.final_map) guess.landmarks[id] = m.p;
-  guess.problem = failure;
-  return guess;
-}
-
 std::string initialGuessProblem(const MapInitialGuess& guess) {
   if (!guess.problem.empty()) return guess.problem;
   for (std::size_t k = 0; k < guess.poses.size(); ++k)
@@ -147,40 +116,9 @@ MapInitialGuess deadReckoningGuess(const core::Recording& recording) {
   return guess;
 }
 
-MapResult solveMap(const core::Recording& recording, const MapOptions& options) {
-  const core::Recording rec = firstSteps(recording, options.max_poses);
-  validate(rec, options);
-  // The requested guess first, then the fallbacks; the first usable one is solved from.
-  std::vector<std::string> chain;
-  chain.push_back(options.init == Initialization::kFilter ? options.init_estimator
-                                                          : "dead-reckoning");
-  for (const std::string& name : options.init_fallbacks)
-    if (std::find(chain.begin(), chain.end(), name) == chain.end()) chain.push_back(name);
-  std::vector<std::string> rejected;
-  const Clock::time_point t0 = Clock::now();
-  for (const std::string& name : chain) {
-    const MapInitialGuess guess =
-        name == "dead-reckoning" ? deadReckoningGuess(rec) : filterInitialGuess(rec, name);
-    const std::string problem = initialGuessProblem(guess);
-    if (!problem.empty()) {
-      rejected.push_back(name + ": " + problem);
-      continue;
-    }
-    const double init_time = secondsSince(t0);
-    MapResult result = solveMap(rec, guess, options);
-    result.summary.init_time_s = init_time;
-    result.summary.init = name;
-    result.summary.init_rejected = rejected;
-    return result;
-  }
-  std::string message = "batch MAP: no usable initial guess";
-  for (const std::string& r : rejected) message += "; " + r;
-  throw InitialGuessError(message);
-}
-
 MapResult solveMap(const core::Recording& rec, const MapInitialGuess& guess,
                    const MapOptions& options) {
-  validate(rec, options);
+  validateMapProblem(rec, options);
   const MeasurementKind kind = measurementKind(rec);
   const std::size_t n = rec.steps.size();
   if (guess.poses.size() != n)

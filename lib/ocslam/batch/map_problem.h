@@ -77,7 +77,7 @@ struct MapOptions {
   double robust_scale = 1.0;
 
   Initialization init = Initialization::kFilter;
-  std::string init_estimator = "oc-ekf";  ///< any estimators::makeEstimator name
+  std::string init_estimator = "oc-ekf";  ///< any registry::makeEstimator name
   /// Tried in order when the init_estimator's run is unusable (its state failed the health
   /// checks, or a pose or landmark is not finite): estimator names or "dead-reckoning". Empty:
   /// no fallback, solveMap throws InitialGuessError instead. Each rejected guess is noted in
@@ -183,24 +183,19 @@ struct MapResult {
   MapSummary summary;
 };
 
+/// Throws std::invalid_argument for a recording the solver cannot express (no steps, no models)
+/// or invalid options; solveMap calls it first.
+void validateMapProblem(const core::Recording& recording, const MapOptions& options);
+
 /// The first max_poses steps of `recording` (and of its truth); all of it for -1.
 core::Recording firstSteps(const core::Recording& recording, int max_poses);
 
-/// Initial guess from a filter run (estimators::makeEstimator(name) + replay::replay): the
-/// per-step robot estimates and the final map. The run's state is health-checked after every
-/// step (estimators::checkStateHealth; full check every 100 steps and at the end): the first
-/// failure, or a non-finite value, is reported in MapInitialGuess::problem. Throws
-/// std::invalid_argument for an unknown name.
-MapInitialGuess filterInitialGuess(const core::Recording& recording, const std::string& name);
 /// The first non-finite pose or landmark of `guess` ("pose 12 is not finite"), or guess.problem
 /// when that is set; empty when the guess is usable.
 std::string initialGuessProblem(const MapInitialGuess& guess);
 /// Initial guess by dead reckoning from START; no landmarks (first sightings fill them in).
 MapInitialGuess deadReckoningGuess(const core::Recording& recording);
 
-/// Solves the MAP problem from the initial guess options.init asks for, falling back through
-/// options.init_fallbacks when a guess is unusable (InitialGuessError when none is usable).
-MapResult solveMap(const core::Recording& recording, const MapOptions& options = {});
 /// Solves the MAP problem from `guess` (options.init and options.max_poses ignored: the guess
 /// must have one pose per step of `recording`). Throws std::invalid_argument for a recording the
 /// solver cannot express (no steps, a measurement model other than range-bearing or Cartesian,

@@ -7,7 +7,7 @@
 
 #include "ocslam/core/angles.h"
 #include "ocslam/io/atomic_file.h"
-#include "ocslam/io/input_error.h"
+#include "ocslam/core/input_error.h"
 #include "ocslam/io/line_reader.h"
 
 namespace ocslam::batch {
@@ -29,7 +29,7 @@ class ReferenceParser {
 
   MapReference parse() {
     if (!in_.next())
-      throw io::InputError(in_.path(), in_.lineNumber() + 1,
+      throw core::InputError(in_.path(), in_.lineNumber() + 1,
                            std::string("expected '") + kMapReferenceFormatLine +
                                "' as the first record, found the end of the file");
     if (!(in_.size() == 3 && in_.token(0) == "FORMAT" && in_.token(1) == "ocslam-reference" &&
@@ -52,7 +52,7 @@ class ReferenceParser {
       last_tag_ = std::string(tag);
     }
     if (ref_.poses.empty())
-      throw io::InputError(in_.path(), in_.lineNumber() + 1,
+      throw core::InputError(in_.path(), in_.lineNumber() + 1,
                            "expected at least one POSE record, found the end of the file");
     return std::move(ref_);
   }

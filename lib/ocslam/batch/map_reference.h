@@ -55,7 +55,7 @@ void writeMapReference(const MapResult& result, const std::string& path);
 void writeMapReference(const MapReference& reference, const std::string& path,
                        const std::string& comment = "");
 
-/// Reads a reference file; throws io::InputError "file:line: expected ..." on anything the
+/// Reads a reference file; throws core::InputError "file:line: expected ..." on anything the
 /// format above does not allow.
 MapReference loadMapReference(const std::string& path);
 

@@ -15,8 +15,8 @@
 
 #include "ocslam/core/pose2.h"
 #include "ocslam/core/types.h"
-#include "ocslam/models/measurement_model.h"
-#include "ocslam/models/motion_model.h"
+#include "ocslam/core/measurement_model.h"
+#include "ocslam/core/motion_model.h"
 
 namespace ocslam::core {
 
@@ -44,8 +44,8 @@ struct KnownLandmark {
 
 struct Recording {
   std::string source;  ///< file name or scenario name
-  models::MotionModelPtr motion;
-  models::MeasurementModelPtr measurement;
+  core::MotionModelPtr motion;
+  core::MeasurementModelPtr measurement;
 
   Pose2 start = Pose2::Zero();
   Eigen::Matrix3d start_cov = Eigen::Matrix3d::Zero();

@@ -120,10 +120,10 @@ PropagationLinearization ConstantSizeUkf::propagationFast(const ControlVec& o, d
   // (j < 3) keep the control, so share one increment; the control points keep the pose, so share
   // one cos/sin. The points and their images are those of the generic transform.
   const core::Pose2 xr = state_.robot();
-  const models::BodyIncrement inc0 = motion_->increment(o, dt);
+  const core::BodyIncrement inc0 = motion_->increment(o, dt);
   const double c0 = std::cos(xr(2)), s0 = std::sin(xr(2));
   Eigen::Matrix<double, 3, R> Y;
-  auto f = [&](int col, const core::Pose2& x, const models::BodyIncrement& inc, double c,
+  auto f = [&](int col, const core::Pose2& x, const core::BodyIncrement& inc, double c,
                double sn) {
     Y(0, col) = x(0) + c * inc.d.x() - sn * inc.d.y();
     Y(1, col) = x(1) + sn * inc.d.x() + c * inc.d.y();
@@ -203,12 +203,12 @@ PropagationLinearization ConstantSizeUkf::propagationTransform(const ControlVec&
   // control (one increment). Equal inputs are detected exactly, so the points are unchanged.
   typename T::template OutPoints<3> Y(3, X.cols());
   const auto x0 = X.col(0);
-  const models::BodyIncrement inc0 = motion_->increment(ControlVec(x0.tail(no)), dt);
+  const core::BodyIncrement inc0 = motion_->increment(ControlVec(x0.tail(no)), dt);
   const double c0 = std::cos(x0(2)), s0 = std::sin(x0(2));
   for (int i = 0; i < X.cols(); ++i) {
     const auto xi = X.col(i);
     const bool same_control = (xi.tail(no).array() == x0.tail(no).array()).all();
-    const models::BodyIncrement inc =
+    const core::BodyIncrement inc =
         same_control ? inc0 : motion_->increment(ControlVec(xi.tail(no)), dt);
     const bool same_heading = xi(2) == x0(2);
     const double c = same_heading ? c0 : std::cos(xi(2)), sn = same_heading ? s0 : std::sin(xi(2));
@@ -335,7 +335,7 @@ UpdateLinearization ConstantSizeUkf::linearizeUpdate(int slot, const core::Obser
 }
 
 InitializationLinearization ConstantSizeUkf::linearizeInitialization(const core::Observation& obs) {
-  const models::MeasurementModel& model = initializationModel();  // range-bearing if delayed
+  const core::MeasurementModel& model = initializationModel();  // range-bearing if delayed
   if (model.dim() != 2)  // an invertible model of the plane measures two numbers
     throw std::logic_error(name() + ": an initialising measurement must be 2-D");
   using T = Sigma<5>;

@@ -47,7 +47,7 @@ void DelayedInitializer::reset(int reserve) {
   anchors_.reserve(static_cast<std::size_t>(std::max(reserve, 8)));
 }
 
-void DelayedInitializer::propagate(const models::MotionModel& motion, const ControlVec& o,
+void DelayedInitializer::propagate(const core::MotionModel& motion, const ControlVec& o,
                                    const ControlCov& Q, double dt) {
   // An anchor older than the window is dropped (its landmark's next bearing anchors anew).
   anchors_.erase(std::remove_if(anchors_.begin(), anchors_.end(),
@@ -56,7 +56,7 @@ void DelayedInitializer::propagate(const models::MotionModel& motion, const Cont
   for (Anchor& a : anchors_) {
     // Dead reckoning in the anchor frame: T <- f(T, o) (10), S <- Phi S Phi^T + G Q G^T (33).
     const core::Pose2 next = motion.propagate(a.T, o, dt);
-    const Eigen::Matrix3d Phi = models::MotionModel::robotJacobian(a.T.head<2>(), next.head<2>());
+    const Eigen::Matrix3d Phi = core::MotionModel::robotJacobian(a.T.head<2>(), next.head<2>());
     const ControlJac G = motion.noiseJacobian(a.T(2), o, dt);
     const Eigen::Matrix3d S = Phi * a.S * Phi.transpose() + G * Q * G.transpose();
     a.S = 0.5 * (S + S.transpose());

@@ -28,7 +28,7 @@
 #include <vector>
 
 #include "ocslam/core/recording.h"
-#include "ocslam/models/motion_model.h"
+#include "ocslam/core/motion_model.h"
 
 namespace ocslam::estimators {
 
@@ -58,7 +58,7 @@ class DelayedInitializer {
   explicit DelayedInitializer(DelayedInitOptions options = {}) : options_(options) {}
   void reset(int reserve = 0);
   /// Advances every anchor's relative pose by one propagation (o held for dt, covariance Q).
-  void propagate(const models::MotionModel& motion, const ControlVec& o, const ControlCov& Q,
+  void propagate(const core::MotionModel& motion, const ControlVec& o, const ControlCov& Q,
                  double dt);
   /// A 1-D bearing `obs` of a landmark not in the state. Returns true and the synthetic
   /// range-bearing observation when the landmark can be initialised (its anchor is then

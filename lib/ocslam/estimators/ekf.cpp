@@ -96,7 +96,7 @@ PropagationLinearization Ekf::linearizePropagation(const ControlVec& o, const Co
       p_end_ = lin.x_R.head<2>();
       break;
   }
-  lin.Phi_R = models::MotionModel::robotJacobian(p_start_, p_end_);
+  lin.Phi_R = core::MotionModel::robotJacobian(p_start_, p_end_);
   const ControlJac G = motion_->noiseJacobian(phi_G, o, dt);
   const Eigen::Matrix3d P_RR = state_.robotCov();
   if (G.cols() == 3) {  // 3-D odometry: fixed-size products
@@ -159,7 +159,7 @@ UpdateLinearization Ekf::linearizeUpdate(int slot, const core::Observation& obs)
 }
 
 InitializationLinearization Ekf::linearizeInitialization(const core::Observation& obs) {
-  const models::MeasurementModel& model = initializationModel();  // range-bearing if delayed
+  const core::MeasurementModel& model = initializationModel();  // range-bearing if delayed
   const core::Pose2 x = state_.robot();
   InitializationLinearization lin;
   lin.p_L = model.inverse(x, obs.z);  // (42) at the current estimate

@@ -6,7 +6,7 @@
 #include <cstdint>
 #include <stdexcept>
 
-#include "ocslam/eval/chi_square.h"
+#include "ocslam/core/chi_square.h"
 #include "ocslam/models/range_bearing_model.h"
 
 namespace ocslam::estimators {
@@ -126,7 +126,7 @@ bool Estimator::passesGate(const MeasCov& S, const MeasVec& nu) {
   if (!options_.gate) return true;
   const double d2 = nu.dot(S.ldlt().solve(nu));
   const double threshold =
-      eval::chiSquareQuantile(options_.gate_probability, static_cast<double>(nu.size()));
+      core::chiSquareQuantile(options_.gate_probability, static_cast<double>(nu.size()));
   if (d2 > threshold) {
     ++counters_.outliers_rejected;
     return false;

@@ -95,7 +95,7 @@ class Estimator {
   bool passesGate(const MeasCov& S, const MeasVec& nu);
   /// The model of initialising observations: the recording's model if one measurement
   /// determines a landmark, else range-bearing (the delayed initialiser's synthetic z').
-  const models::MeasurementModel& initializationModel() const { return *init_model_; }
+  const core::MeasurementModel& initializationModel() const { return *init_model_; }
   /// The observation that initialises the (unmapped) landmark of `obs`: `obs` itself for an
   /// invertible model; otherwise the delayed initialiser's synthetic range-bearing
   /// observation once it accepts the landmark, or nullptr while it waits (counted as deferred).
@@ -105,9 +105,9 @@ class Estimator {
 
   EstimatorOptions options_;
   SlamState state_;
-  models::MotionModelPtr motion_;
-  models::MeasurementModelPtr measurement_;
-  models::MeasurementModelPtr init_model_;
+  core::MotionModelPtr motion_;
+  core::MeasurementModelPtr measurement_;
+  core::MeasurementModelPtr init_model_;
   DelayedInitializer delayed_;
   core::Observation synthetic_;  ///< the delayed initialiser's last synthetic observation
   const std::vector<core::Pose2>* truth_poses_ = nullptr;

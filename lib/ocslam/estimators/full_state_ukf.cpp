@@ -79,7 +79,7 @@ ObservationOutcome FullStateUkf::observe(const core::Observation& obs) {
     // then initialised from the synthetic range-bearing z' like a range-bearing landmark.
     const core::Observation* init = initializingObservation(obs);
     if (!init) return ObservationOutcome::kDeferred;
-    const models::MeasurementModel& model = initializationModel();
+    const core::MeasurementModel& model = initializationModel();
     const int mi = model.dim();
     // Initialisation over [x; z]: the regression points are [x; g(x_R, z)].
     const int N = n + mi;

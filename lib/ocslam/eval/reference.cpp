@@ -20,7 +20,7 @@ Reference truthReference(const core::Recording& recording) {
   return r;
 }
 
-Reference gpsReference(const core::Recording& recording, const std::vector<PositionFix>& fixes,
+Reference gpsReference(const core::Recording& recording, const std::vector<core::PositionFix>& fixes,
                        double max_dt, double max_gap) {
   Reference r;
   r.kind = "gps";
@@ -38,8 +38,8 @@ Reference gpsReference(const core::Recording& recording, const std::vector<Posit
       continue;
     }
     if (j == 0 || j >= fixes.size()) continue;
-    const PositionFix& a = fixes[j - 1];
-    const PositionFix& b = fixes[j];
+    const core::PositionFix& a = fixes[j - 1];
+    const core::PositionFix& b = fixes[j];
     if (b.t - a.t > max_gap || std::min(t - a.t, b.t - t) > max_dt) continue;
     const double s = (t - a.t) / (b.t - a.t);
     r.poses[k] << a.x + s * (b.x - a.x), a.y + s * (b.y - a.y), 0.0;

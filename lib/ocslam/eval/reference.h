@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "ocslam/core/pose2.h"
+#include "ocslam/core/position_fix.h"
 #include "ocslam/core/recording.h"
 
 namespace ocslam::eval {
@@ -26,18 +27,13 @@ struct Reference {
   std::size_t validCount() const;
 };
 
-/// A GPS fix (or any timed position).
-struct PositionFix {
-  double t = 0, x = 0, y = 0;
-};
-
 /// The recording's own TRUTH (throws std::invalid_argument if it has none).
 Reference truthReference(const core::Recording& recording);
 
 /// Positions at the recording's step times from `fixes` (sorted by time): linear interpolation
 /// between the two fixes around t when they are at most `max_gap` s apart and one of them is
 /// within `max_dt` s of t; steps in longer gaps have no reference.
-Reference gpsReference(const core::Recording& recording, const std::vector<PositionFix>& fixes,
+Reference gpsReference(const core::Recording& recording, const std::vector<core::PositionFix>& fixes,
                        double max_dt = 0.1, double max_gap = 0.5);
 
 /// A reference trajectory with one pose per step (a batch MAP solution) and its landmarks.

@@ -6,7 +6,7 @@
 #include <sstream>
 
 #include "ocslam/eval/exact_sum.h"
-#include "ocslam/io/input_error.h"
+#include "ocslam/core/input_error.h"
 
 namespace ocslam::eval {
 
@@ -43,12 +43,12 @@ ResultTable aggregateResults(const std::vector<std::pair<std::string, nlohmann::
   std::vector<Acc> accs;
   for (const auto& [path, j] : results) {
     if (j.is_object() && j.contains("format") && j["format"] == "ocslam-montecarlo-partial")
-      throw io::InputError(path, 0,
+      throw core::InputError(path, 0,
                            "expected a result, not a partial (merge partials with --merge)");
     if (!j.is_object() || !j.contains("filters") || !j["filters"].is_array() ||
         !((j.contains("input") && j["input"].is_string()) ||
           (j.contains("scenario") && j["scenario"].is_string())))
-      throw io::InputError(path, 0,
+      throw core::InputError(path, 0,
                            "expected an ocslam result (JSON of ocslam-replay or ocslam-montecarlo "
                            "with \"input\" or \"scenario\" and \"filters\")");
     const std::string dataset = datasetLabel(j);
@@ -57,7 +57,7 @@ ResultTable aggregateResults(const std::vector<std::pair<std::string, nlohmann::
                                       : "none";
     for (const auto& f : j["filters"]) {
       if (!f.is_object() || !f.contains("name") || !f["name"].is_string())
-        throw io::InputError(path, 0, "expected every filter to have a \"name\"");
+        throw core::InputError(path, 0, "expected every filter to have a \"name\"");
       const std::string name = f["name"];
       std::size_t r = 0;
       while (r < t.rows.size() &&
@@ -73,7 +73,7 @@ ResultTable aggregateResults(const std::vector<std::pair<std::string, nlohmann::
         const auto it = f.find(metrics[m].key);
         if (it == f.end() || it->is_null()) continue;
         if (!it->is_number())
-          throw io::InputError(path, 0,
+          throw core::InputError(path, 0,
                                name + ": expected \"" + metrics[m].key + "\" to be a number");
         accs[r].values[m].push_back(it->get<double>());
       }

@@ -38,7 +38,7 @@ struct ResultTable {
   int results = 0;
 };
 
-/// Aggregates results (path, parsed JSON). Throws io::InputError ("file: what was expected")
+/// Aggregates results (path, parsed JSON). Throws core::InputError ("file: what was expected")
 /// for a JSON that is not an ocslam result (partials: use --merge).
 ResultTable aggregateResults(const std::vector<std::pair<std::string, nlohmann::json>>& results);
 

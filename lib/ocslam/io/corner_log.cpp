@@ -77,7 +77,7 @@ class CornerLogParser {
  private:
   void readFormatLine() {
     if (!in_.next())
-      throw InputError(
+      throw core::InputError(
           in_.path(), in_.lineNumber() + 1,
           "end of file: expected '" + std::string(kCornerLogFormatLine) + "' as the first record");
     const auto& tok = in_.tokens();
@@ -227,12 +227,12 @@ class CornerLogParser {
 
   void finish() {
     if (rec_.steps.empty())
-      throw InputError(in_.path(), in_.lineNumber() + 1,
+      throw core::InputError(in_.path(), in_.lineNumber() + 1,
                        "end of file without any ODOM record (expected at least one pose)");
     if (truth_count_ == 0) return;
     for (std::size_t k = 0; k < rec_.steps.size(); ++k)
       if (truth_lines_[k] == 0)
-        throw InputError(in_.path(), odom_lines_[k],
+        throw core::InputError(in_.path(), odom_lines_[k],
                          "this ODOM has no TRUTH line, but " + std::to_string(truth_count_) +
                              " of the " + std::to_string(rec_.steps.size()) +
                              " ODOM lines have one (expected one TRUTH after every ODOM, or none)");

@@ -10,7 +10,7 @@
 //   start      from START, start_cov = diag(sx^2, sy^2, sphi^2);
 //   truth[k]   from the TRUTH line that follows the k-th ODOM (all ODOM lines have one, or none);
 //   truth_landmarks from TRUTH_CORNER, known from KNOWN.
-// Every malformed line is an io::InputError "file:line: what was expected".
+// Every malformed line is an core::InputError "file:line: what was expected".
 
 #include <string>
 
@@ -21,7 +21,7 @@ namespace ocslam::io {
 /// The only format line this loader accepts.
 inline constexpr const char* kCornerLogFormatLine = "FORMAT corner-log 1";
 
-/// Reads a corner-log file; throws io::InputError on anything docs/formats.md rejects.
+/// Reads a corner-log file; throws core::InputError on anything docs/formats.md rejects.
 core::Recording loadCornerLog(const std::string& path);
 
 /// Writes `recording` as a corner log through io::AtomicFile. Every number is written in the

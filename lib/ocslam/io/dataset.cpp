@@ -35,13 +35,13 @@ DatasetFormat detectDatasetFormat(const std::string& path) {
   if (fs::is_directory(path)) {
     if (fs::exists(fs::path(path) / "Barcodes.dat")) return DatasetFormat::kMrclam;
     if (fs::exists(fs::path(path) / "vp_laser_trees.txt")) return DatasetFormat::kVictoriaRaw;
-    throw InputError(path, 0,
+    throw core::InputError(path, 0,
                      "cannot tell the format of this folder (expected Barcodes.dat for MRCLAM or "
                      "vp_laser_trees.txt for Victoria Park raw); give --format");
   }
   LineReader reader(path);
   if (!reader.next())
-    throw InputError(path, reader.lineNumber() + 1,
+    throw core::InputError(path, reader.lineNumber() + 1,
                      "no records (expected 'FORMAT corner-log 1', ODOMETRY or LANDMARK as the "
                      "first record; give --format for other inputs)");
   const std::string first(reader.token(0));

@@ -6,7 +6,7 @@
 #include <vector>
 
 #include "ocslam/core/recording.h"
-#include "ocslam/eval/reference.h"
+#include "ocslam/core/position_fix.h"
 #include "ocslam/io/mrclam.h"
 #include "ocslam/io/victoria_park_isam.h"
 #include "ocslam/io/victoria_park_raw.h"
@@ -17,12 +17,12 @@ enum class DatasetFormat { kCornerLog, kVictoriaIsam, kVictoriaRaw, kMrclam };
 
 /// "corner-log", "victoria-isam", "victoria-raw", "mrclam".
 const char* datasetFormatName(DatasetFormat f);
-/// Parses a format name; throws InputError-free std::invalid_argument on unknown names.
+/// Parses a format name; throws core::InputError-free std::invalid_argument on unknown names.
 DatasetFormat datasetFormatFromName(const std::string& name);
 /// Detects the format of `path`: a folder holding Barcodes.dat is MRCLAM, one holding
 /// vp_laser_trees.txt is Victoria Park raw; a file whose first record is `FORMAT corner-log 1`
 /// is a corner log, one starting with ODOMETRY or LANDMARK is the Victoria Park graph.
-/// Throws InputError when it cannot tell.
+/// Throws core::InputError when it cannot tell.
 DatasetFormat detectDatasetFormat(const std::string& path);
 
 struct DatasetOptions {
@@ -35,7 +35,7 @@ struct Dataset {
   DatasetFormat format = DatasetFormat::kCornerLog;
   core::Recording recording;
   /// GPS fixes the dataset carries (Victoria Park raw), for Table IV-style scoring.
-  std::vector<eval::PositionFix> gps;
+  std::vector<core::PositionFix> gps;
 };
 
 Dataset loadDataset(const std::string& path, DatasetFormat format, const DatasetOptions& options);

@@ -4,13 +4,13 @@
 #include <fstream>
 #include <sstream>
 
-#include "ocslam/io/input_error.h"
+#include "ocslam/core/input_error.h"
 
 namespace ocslam::io {
 
 nlohmann::json loadJsonFile(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path, 0, "expected a readable JSON file");
+  if (!in) throw core::InputError(path, 0, "expected a readable JSON file");
   std::stringstream ss;
   ss << in.rdbuf();
   const std::string text = ss.str();
@@ -22,7 +22,7 @@ nlohmann::json loadJsonFile(const std::string& path) {
     std::string what = e.what();
     const auto colon = what.rfind(": ");  // drop nlohmann's "[json.exception...] ... at line"
     if (colon != std::string::npos) what = what.substr(colon + 2);
-    throw InputError(path, line, "expected JSON (" + what + ")");
+    throw core::InputError(path, line, "expected JSON (" + what + ")");
   }
 }
 

@@ -1,5 +1,5 @@
 #pragma once
-// Reading a JSON result file (ocslam-table): parse errors become io::InputError with the
+// Reading a JSON result file (ocslam-table): parse errors become core::InputError with the
 // line of the offending byte.
 
 #include <nlohmann/json.hpp>
@@ -7,7 +7,7 @@
 
 namespace ocslam::io {
 
-/// Parses `path` as JSON; throws InputError ("file:line: expected JSON (...)") when it cannot
+/// Parses `path` as JSON; throws core::InputError ("file:line: expected JSON (...)") when it cannot
 /// be read or parsed.
 nlohmann::json loadJsonFile(const std::string& path);
 

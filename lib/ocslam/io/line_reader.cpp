@@ -13,9 +13,9 @@ LineReader::LineReader(const std::string& path, char comment, std::size_t max_li
     : path_(path), comment_(comment), max_line_bytes_(max_line_bytes) {
   std::error_code ec;
   if (std::filesystem::is_directory(path, ec))
-    throw InputError(path, 0, "is a directory (expected a file)");
+    throw core::InputError(path, 0, "is a directory (expected a file)");
   in_.open(path, std::ios::binary);
-  if (!in_) throw InputError(path, 0, "cannot open the file for reading");
+  if (!in_) throw core::InputError(path, 0, "cannot open the file for reading");
 }
 
 bool LineReader::readLine() {
@@ -32,7 +32,7 @@ bool LineReader::readLine() {
       line_.append(buf, static_cast<std::size_t>(n));
       if (line_.size() > max_line_bytes_) return true;  // next() rejects it
     }
-    if (in_.bad()) throw InputError(path_, line_no_ + 1, "read error");
+    if (in_.bad()) throw core::InputError(path_, line_no_ + 1, "read error");
     if (in_.eof()) return got;
     if (in_.fail()) in_.clear();  // nothing extracted: the next character is the newline
     if (in_.peek() == '\n') {
@@ -78,7 +78,7 @@ bool LineReader::next() {
   }
 }
 
-void LineReader::fail(const std::string& what) const { throw InputError(path_, line_no_, what); }
+void LineReader::fail(const std::string& what) const { throw core::InputError(path_, line_no_, what); }
 
 void LineReader::failByte(std::size_t column) const {
   const unsigned char c = static_cast<unsigned char>(line_[column]);

@@ -2,7 +2,7 @@
 // LineReader: reads a text file line by line, splits each line into whitespace-separated tokens
 // (comments from `comment` to the end of the line removed, CR of CRLF line ends dropped) and
 // parses numbers strictly: a field that is not entirely a finite number in range is an
-// InputError naming the file, the line and the field. Every loader reads through it.
+// core::InputError naming the file, the line and the field. Every loader reads through it.
 
 #include <cstdint>
 #include <fstream>
@@ -10,13 +10,13 @@
 #include <string_view>
 #include <vector>
 
-#include "ocslam/io/input_error.h"
+#include "ocslam/core/input_error.h"
 
 namespace ocslam::io {
 
 class LineReader {
  public:
-  /// Opens `path`; throws InputError(path, 0, ...) if it cannot be read or is a directory.
+  /// Opens `path`; throws core::InputError(path, 0, ...) if it cannot be read or is a directory.
   /// `comment` is the comment character ('\0' for none).
   explicit LineReader(const std::string& path, char comment = '#',
                       std::size_t max_line_bytes = 1 << 20);
@@ -44,7 +44,7 @@ class LineReader {
   /// Token i as an integer within [lo, hi].
   std::int64_t integer(std::size_t i, const char* name, std::int64_t lo, std::int64_t hi) const;
 
-  /// Throws InputError at the current line.
+  /// Throws core::InputError at the current line.
   [[noreturn]] void fail(const std::string& what) const;
 
  private:

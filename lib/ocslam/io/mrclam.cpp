@@ -10,7 +10,7 @@
 #include <vector>
 
 #include "ocslam/core/angles.h"
-#include "ocslam/io/input_error.h"
+#include "ocslam/core/input_error.h"
 #include "ocslam/io/line_reader.h"
 #include "ocslam/models/range_bearing_model.h"
 #include "ocslam/models/unicycle_model.h"
@@ -40,7 +40,7 @@ struct ViconRow {
 
 /// Line to blame when a file ends without a data row: the line after the last one read.
 [[noreturn]] void failNoRows(const LineReader& in, const std::string& what) {
-  throw InputError(in.path(), in.lineNumber() + 1, "expected " + what + ", found end of file");
+  throw core::InputError(in.path(), in.lineNumber() + 1, "expected " + what + ", found end of file");
 }
 
 /// Fails unless `t` does not go back in time; true when it repeats the previous time.
@@ -192,7 +192,7 @@ class ViconInterpolator {
 };
 
 void checkOptions(const std::string& dir, const MrclamOptions& o) {
-  auto bad = [&](const std::string& what) { throw InputError(dir, 0, "invalid option: " + what); };
+  auto bad = [&](const std::string& what) { throw core::InputError(dir, 0, "invalid option: " + what); };
   if (o.robot < 1 || o.robot > kRobotCount) bad("robot must be 1..5");
   if (o.max_poses == 0 || o.max_poses < -1) bad("max_poses must be positive or -1 (all)");
   if (!(o.max_pose_gap >= 0.0)) bad("max_pose_gap must be >= 0");
@@ -221,7 +221,7 @@ class StepSequence {
       const double gap = t - previous.t;
       const double needed = std::ceil(gap / options_.max_pose_gap - 1e-9);
       if (!(needed <= kMaxPiecesPerGap))  // also a gap that overflows to infinity
-        throw InputError(
+        throw core::InputError(
             path_, 0,
             "the poses at t = " + std::to_string(previous.t) + " and " + std::to_string(t) +
                 " are too far apart for max_pose_gap = " + std::to_string(options_.max_pose_gap) +
@@ -329,7 +329,7 @@ core::Recording loadMrclam(const std::string& dir, const MrclamOptions& options,
     const double lo = std::min(rec.steps[k].Q(0, 0), rec.steps[k].Q(1, 1)),
                  hi = std::max(rec.steps[k].Q(0, 0), rec.steps[k].Q(1, 1));
     if (!std::isfinite(dt) || !(lo >= DBL_MIN) || !std::isfinite(hi))
-      throw InputError(odometry_path, 0,
+      throw core::InputError(odometry_path, 0,
                        "the poses at t = " + std::to_string(rec.steps[k].t) + " are " +
                            std::to_string(dt) +
                            " s from the next: the odometry noise q/dt is out of range (expected "
@@ -349,7 +349,7 @@ core::Recording loadMrclam(const std::string& dir, const MrclamOptions& options,
       int line = 0;
       rec.truth.push_back(track.at(step.t, &clamped, &line));
       if (!rec.truth.back().allFinite())  // interpolating between huge coordinates overflows
-        throw InputError(truth_path, line,
+        throw core::InputError(truth_path, line,
                          "interpolating the ground truth at t = " + std::to_string(step.t) +
                              " overflows (expected coordinates of a plausible size)");
       if (clamped) ++report.truth_steps_clamped;

@@ -56,7 +56,7 @@ struct MrclamReport {
   int truth_steps_clamped = 0;  ///< steps outside the Vicon time span (held at the end sample)
 };
 
-/// Loads robot options.robot of the dataset in `dir`. Throws InputError "file:line: ..." on
+/// Loads robot options.robot of the dataset in `dir`. Throws core::InputError "file:line: ..." on
 /// malformed rows (field counts, non-finite numbers, decreasing times, ids out of range,
 /// duplicate barcodes or landmarks, non-positive ranges), on a missing required file and on
 /// invalid options (line 0).

@@ -4,17 +4,17 @@
 
 namespace ocslam::io {
 
-std::vector<eval::PositionFix> loadPositionFixes(const std::string& path) {
+std::vector<core::PositionFix> loadPositionFixes(const std::string& path) {
   LineReader reader(path);
-  std::vector<eval::PositionFix> fixes;
+  std::vector<core::PositionFix> fixes;
   while (reader.next()) {
     reader.expectFields(3, "a position fix (t x y)");
-    eval::PositionFix f{reader.number(0, "t"), reader.number(1, "x"), reader.number(2, "y")};
+    core::PositionFix f{reader.number(0, "t"), reader.number(1, "x"), reader.number(2, "y")};
     if (!fixes.empty() && f.t <= fixes.back().t)
       reader.fail("times must increase (previous fix at " + std::to_string(fixes.back().t) + ")");
     fixes.push_back(f);
   }
-  if (fixes.empty()) throw InputError(path, 0, "no position fixes (expected lines t x y)");
+  if (fixes.empty()) throw core::InputError(path, 0, "no position fixes (expected lines t x y)");
   return fixes;
 }
 

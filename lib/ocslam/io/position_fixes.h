@@ -5,10 +5,10 @@
 #include <string>
 #include <vector>
 
-#include "ocslam/eval/reference.h"
+#include "ocslam/core/position_fix.h"
 
 namespace ocslam::io {
 
-std::vector<eval::PositionFix> loadPositionFixes(const std::string& path);
+std::vector<core::PositionFix> loadPositionFixes(const std::string& path);
 
 }  // namespace ocslam::io

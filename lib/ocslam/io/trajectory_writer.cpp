@@ -7,7 +7,7 @@
 
 #include "ocslam/core/angles.h"
 #include "ocslam/io/atomic_file.h"
-#include "ocslam/io/input_error.h"
+#include "ocslam/core/input_error.h"
 
 namespace ocslam::io {
 
@@ -46,7 +46,7 @@ void writePose2d(const std::string& path, const std::vector<TimedPose2>& poses) 
 
 std::vector<TimedPose2> readTum(const std::string& path) {
   std::ifstream in(path);
-  if (!in) throw InputError(path, 0, "expected a readable TUM trajectory");
+  if (!in) throw core::InputError(path, 0, "expected a readable TUM trajectory");
   std::vector<TimedPose2> out;
   std::string line;
   int n = 0;
@@ -56,7 +56,7 @@ std::vector<TimedPose2> readTum(const std::string& path) {
     std::istringstream ss(line);
     double v[8];
     for (double& x : v)
-      if (!(ss >> x)) throw InputError(path, n, "expected t x y z qx qy qz qw");
+      if (!(ss >> x)) throw core::InputError(path, n, "expected t x y z qx qy qz qw");
     TimedPose2 p;
     p.t = v[0];
     p.x = core::Pose2(v[1], v[2], quaternionYaw(v[6], v[7]));

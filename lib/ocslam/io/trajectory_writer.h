@@ -28,7 +28,7 @@ double quaternionYaw(double qz, double qw);
 void writeTum(const std::string& path, const std::vector<TimedPose2>& poses);
 void writePose2d(const std::string& path, const std::vector<TimedPose2>& poses);
 
-/// Reads a TUM file back (comments skipped; throws io::InputError on a bad line); yaw from the
+/// Reads a TUM file back (comments skipped; throws core::InputError on a bad line); yaw from the
 /// quaternion, P left zero. For tests and tools.
 std::vector<TimedPose2> readTum(const std::string& path);
 

@@ -9,7 +9,7 @@
 #include <set>
 #include <unordered_map>
 
-#include "ocslam/io/input_error.h"
+#include "ocslam/core/input_error.h"
 #include "ocslam/io/line_reader.h"
 #include "ocslam/models/range_bearing_model.h"
 #include "ocslam/models/relative_pose_model.h"
@@ -139,7 +139,7 @@ class GraphBuilder {
   /// Completes the last step (no ODOMETRY leaves it when the whole chain was read).
   core::Recording finish(const LineReader& in) {
     if (rec_.steps.empty())
-      throw InputError(in.path(), in.lineNumber() + 1,
+      throw core::InputError(in.path(), in.lineNumber() + 1,
                        "expected ODOMETRY and LANDMARK records, found none");
     core::Step& last = rec_.steps.back();
     if (last.control.size() == 0) {
@@ -182,8 +182,8 @@ class GraphBuilder {
 core::Recording loadVictoriaParkGraph(const std::string& path,
                                       const VictoriaGraphOptions& options) {
   if (options.max_poses == 0 || options.max_poses < -1)
-    throw InputError(path, 0, "max_poses must be positive or -1 (all)");
-  if (!(options.start_sigma > 0.0)) throw InputError(path, 0, "start_sigma must be positive");
+    throw core::InputError(path, 0, "max_poses must be positive or -1 (all)");
+  if (!(options.start_sigma > 0.0)) throw core::InputError(path, 0, "start_sigma must be positive");
 
   LineReader in(path);
   GraphBuilder builder(path, options);

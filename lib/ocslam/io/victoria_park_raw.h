@@ -88,7 +88,7 @@ struct VictoriaRawOptions {
   double start_sigma_phi = 1e-3;  ///< rad
 };
 
-/// Reads the three text files. Throws InputError "file:line: ..." on wrong field counts,
+/// Reads the three text files. Throws core::InputError "file:line: ..." on wrong field counts,
 /// non-finite numbers, times that do not increase, detection counts that do not match the row,
 /// laser angles outside [0, pi], non-positive ranges, negative diameters, |steering| >= pi/2 and
 /// files without data rows.

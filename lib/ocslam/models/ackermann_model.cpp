@@ -8,11 +8,11 @@ double AckermannModel::centreSpeed(double ve, double alpha) const {
   return ve / (1.0 - std::tan(alpha) * p_.H / p_.L);
 }
 
-BodyIncrement AckermannModel::increment(const ControlVec& o, double dt) const {
+core::BodyIncrement AckermannModel::increment(const ControlVec& o, double dt) const {
   const double tan_alpha = std::tan(o(1));
   const double vc = centreSpeed(o(0), o(1));
   const double w = vc / p_.L * tan_alpha;
-  BodyIncrement inc;
+  core::BodyIncrement inc;
   inc.d = dt * Eigen::Vector2d(vc - w * p_.b, w * p_.a);
   inc.dphi = dt * w;
   return inc;

@@ -13,11 +13,11 @@
 // axle, held for dt. Valid while tan(alpha) H / L < 1 (|alpha| < 75 deg with the defaults; the
 // truck's steering stays within +-0.6 rad).
 
-#include "ocslam/models/motion_model.h"
+#include "ocslam/core/motion_model.h"
 
 namespace ocslam::models {
 
-class AckermannModel final : public MotionModel {
+class AckermannModel final : public core::MotionModel {
  public:
   /// Car geometry in metres (info.txt and car.bmp of the dataset).
   struct Parameters {
@@ -35,7 +35,7 @@ class AckermannModel final : public MotionModel {
 
   std::string name() const override { return "ackermann"; }
   int controlDim() const override { return 2; }
-  BodyIncrement increment(const ControlVec& o, double dt) const override;
+  core::BodyIncrement increment(const ControlVec& o, double dt) const override;
   /// Analytic 3 x 2 derivative of [d; dphi] with respect to (ve, alpha).
   ControlJac incrementJacobian(const ControlVec& o, double dt) const override;
 

@@ -2,11 +2,11 @@
 // Range-bearing measurement: z = [|r|, atan2(r_y, r_x)], r = C(phi)^T (p_L - p_R), bearing in
 // (-pi, pi] (docs/corner-log-format.md).
 
-#include "ocslam/models/measurement_model.h"
+#include "ocslam/core/measurement_model.h"
 
 namespace ocslam::models {
 
-class RangeBearingModel final : public MeasurementModel {
+class RangeBearingModel final : public core::MeasurementModel {
  public:
   std::string name() const override { return "range-bearing"; }
   int dim() const override { return 2; }
@@ -18,7 +18,7 @@ class RangeBearingModel final : public MeasurementModel {
 };
 
 /// Relative (Cartesian) position measurement: z = r (the Victoria Park graph's LANDMARK lines).
-class CartesianModel final : public MeasurementModel {
+class CartesianModel final : public core::MeasurementModel {
  public:
   std::string name() const override { return "cartesian"; }
   int dim() const override { return 2; }
@@ -32,7 +32,7 @@ class CartesianModel final : public MeasurementModel {
 };
 
 /// Bearing-only measurement: z = atan2(r_y, r_x). Not invertible from one measurement.
-class BearingOnlyModel final : public MeasurementModel {
+class BearingOnlyModel final : public core::MeasurementModel {
  public:
   std::string name() const override { return "bearing-only"; }
   int dim() const override { return 1; }

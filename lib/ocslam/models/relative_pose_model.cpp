@@ -2,8 +2,8 @@
 
 namespace ocslam::models {
 
-BodyIncrement RelativePoseModel::increment(const ControlVec& o, double /*dt*/) const {
-  BodyIncrement inc;
+core::BodyIncrement RelativePoseModel::increment(const ControlVec& o, double /*dt*/) const {
+  core::BodyIncrement inc;
   inc.d = Eigen::Vector2d(o(0), o(1));
   inc.dphi = o(2);
   return inc;

@@ -5,16 +5,16 @@
 // dphi = dphi, which is exactly SE(2) composition x_i (+) o. The time step is ignored: the control
 // is the whole increment.
 
-#include "ocslam/models/motion_model.h"
+#include "ocslam/core/motion_model.h"
 
 namespace ocslam::models {
 
-class RelativePoseModel final : public MotionModel {
+class RelativePoseModel final : public core::MotionModel {
  public:
   std::string name() const override { return "relative-pose"; }
   int controlDim() const override { return 3; }
   /// d = (o0, o1), dphi = o2; dt is ignored.
-  BodyIncrement increment(const ControlVec& o, double dt) const override;
+  core::BodyIncrement increment(const ControlVec& o, double dt) const override;
   /// The identity: the increment is the control.
   ControlJac incrementJacobian(const ControlVec& o, double dt) const override;
 };

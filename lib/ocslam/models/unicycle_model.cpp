@@ -2,8 +2,8 @@
 
 namespace ocslam::models {
 
-BodyIncrement UnicycleModel::increment(const ControlVec& o, double dt) const {
-  BodyIncrement inc;
+core::BodyIncrement UnicycleModel::increment(const ControlVec& o, double dt) const {
+  core::BodyIncrement inc;
   inc.d = Eigen::Vector2d(o(0) * dt, 0.0);
   inc.dphi = o(1) * dt;
   return inc;

@@ -2,15 +2,15 @@
 // The corner-log unicycle model: o = (v, w), d = [v dt, 0], dphi = w dt
 // (docs/corner-log-format.md, discrete unicycle).
 
-#include "ocslam/models/motion_model.h"
+#include "ocslam/core/motion_model.h"
 
 namespace ocslam::models {
 
-class UnicycleModel final : public MotionModel {
+class UnicycleModel final : public core::MotionModel {
  public:
   std::string name() const override { return "unicycle"; }
   int controlDim() const override { return 2; }
-  BodyIncrement increment(const ControlVec& o, double dt) const override;
+  core::BodyIncrement increment(const ControlVec& o, double dt) const override;
   ControlJac incrementJacobian(const ControlVec& o, double dt) const override;
 };
 

@@ -4,7 +4,7 @@
 #include <cstdio>
 #include <optional>
 
-#include "ocslam/estimators/estimator_factory.h"
+#include "ocslam/registry/estimator_registry.h"
 #include "ocslam/estimators/state_health.h"
 #include "ocslam/io/atomic_file.h"
 #include "ocslam/io/trajectory_writer.h"
@@ -17,7 +17,7 @@ EstimatorRun runAndScore(const core::Recording& recording, const std::string& na
                          const association::AssociatorOptions* association) {
   EstimatorRun run;
   if (health_interval < 0) health_interval = options.health_interval;
-  auto est = estimators::makeEstimator(name, options);
+  auto est = registry::makeEstimator(name, options);
   eval::Reference truth;
   if (!reference && recording.hasTruth()) {
     truth = eval::truthReference(recording);

@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <stdexcept>
 
-#include "ocslam/io/input_error.h"
+#include "ocslam/core/input_error.h"
 #include "ocslam/io/json_file.h"
 
 namespace ocslam::replay {
@@ -48,40 +48,40 @@ T field(const nlohmann::json& j, const char* key, const std::string& path,
         const std::string& what) {
   const auto it = j.find(key);
   if (it == j.end())
-    throw io::InputError(path, 0, "expected \"" + std::string(key) + "\" (" + what + ")");
+    throw core::InputError(path, 0, "expected \"" + std::string(key) + "\" (" + what + ")");
   try {
     return it->get<T>();
   } catch (const nlohmann::json::exception&) {
-    throw io::InputError(path, 0, "expected \"" + std::string(key) + "\" to be " + what);
+    throw core::InputError(path, 0, "expected \"" + std::string(key) + "\" to be " + what);
   }
 }
 
 Partial loadPartialFields(const std::string& path, const nlohmann::json& j) {
   if (!j.is_object() || !j.contains("format") || j["format"] != kPartialFormat)
-    throw io::InputError(path, 0,
+    throw core::InputError(path, 0,
                          std::string("expected a partial result (\"format\": \"") + kPartialFormat +
                              "\", written by ocslam-montecarlo --partial)");
   if (field<int>(j, "version", path, "an integer") != kPartialVersion)
-    throw io::InputError(path, 0, "expected version " + std::to_string(kPartialVersion));
+    throw core::InputError(path, 0, "expected version " + std::to_string(kPartialVersion));
   Partial p;
   p.path = path;
   p.study = j.contains("study") && j["study"].is_object()
                 ? j["study"]
-                : throw io::InputError(path, 0, "expected a \"study\" object");
+                : throw core::InputError(path, 0, "expected a \"study\" object");
   if (!p.study.contains("runs") || !p.study["runs"].is_number_integer() ||
       p.study["runs"].get<int>() < 1)
-    throw io::InputError(path, 0, "expected study.runs (the study's run count)");
+    throw core::InputError(path, 0, "expected study.runs (the study's run count)");
   p.title = field<std::string>(j, "title", path, "a string");
   const nlohmann::json shard = field<nlohmann::json>(j, "shard", path, "an object");
   p.result.first_run = field<int>(shard, "first_run", path, "a run index");
   p.result.runs = field<int>(shard, "runs", path, "a run count");
   if (p.result.first_run < 0 || p.result.runs < 0)
-    throw io::InputError(path, 0, "expected a non-negative first_run and runs");
+    throw core::InputError(path, 0, "expected a non-negative first_run and runs");
   p.result.step_times = field<std::vector<double>>(j, "step_times", path, "an array of times");
   p.result.wall_time_s = field<double>(j, "wall_time_s", path, "a number");
   p.threads = field<int>(j, "threads", path, "an integer");
   const nlohmann::json filters = field<nlohmann::json>(j, "filters", path, "an array");
-  if (!filters.is_array()) throw io::InputError(path, 0, "expected \"filters\" to be an array");
+  if (!filters.is_array()) throw core::InputError(path, 0, "expected \"filters\" to be an array");
   for (const auto& f : filters) {
     MonteCarloEstimatorResult e;
     e.name = field<std::string>(f, "name", path, "a string");
@@ -93,10 +93,10 @@ Partial loadPartialFields(const std::string& path, const nlohmann::json& j) {
       e.accumulator = eval::MonteCarloAccumulator::fromJson(
           field<nlohmann::json>(f, "accumulator", path, "an object"));
     } catch (const std::invalid_argument& ex) {
-      throw io::InputError(path, 0, e.name + ": " + ex.what());
+      throw core::InputError(path, 0, e.name + ": " + ex.what());
     }
     if (e.accumulator.runs() + e.failed_runs != p.result.runs)
-      throw io::InputError(path, 0,
+      throw core::InputError(path, 0,
                            e.name + ": expected scored + failed runs = the shard's " +
                                std::to_string(p.result.runs) + " runs");
     p.result.estimators.push_back(std::move(e));
@@ -109,7 +109,7 @@ Partial loadPartial(const std::string& path) {
   try {
     return loadPartialFields(path, j);
   } catch (const nlohmann::json::exception& e) {  // a field of an unexpected type
-    throw io::InputError(path, 0, std::string("expected a partial result (") + e.what() + ")");
+    throw core::InputError(path, 0, std::string("expected a partial result (") + e.what() + ")");
   }
 }
 
@@ -135,11 +135,11 @@ MergedStudy mergePartials(const std::vector<std::string>& paths) {
   int next = 0;  // the run ranges, in order, must tile [0, total)
   for (const Partial& p : parts) {
     if (p.study != m.study || p.title != m.title)
-      throw io::InputError(p.path, 0,
+      throw core::InputError(p.path, 0,
                            "expected a partial of the same study as " + first.path + " (study " +
                                first.study.dump() + ")");
     if (p.result.first_run != next)
-      throw io::InputError(p.path, 0,
+      throw core::InputError(p.path, 0,
                            p.result.first_run < next
                                ? "expected runs disjoint from the other partials' (run " +
                                      std::to_string(p.result.first_run) + " is covered twice)"
@@ -148,18 +148,18 @@ MergedStudy mergePartials(const std::vector<std::string>& paths) {
                                      " in some partial (missing)");
     next += p.result.runs;
     if (p.result.estimators.size() != r.estimators.size())
-      throw io::InputError(p.path, 0, "expected the same estimators as " + first.path);
+      throw core::InputError(p.path, 0, "expected the same estimators as " + first.path);
     if (p.result.runs == 0) continue;
     if (r.step_times.empty()) r.step_times = p.result.step_times;  // the first run's, as unsharded
     for (std::size_t i = 0; i < r.estimators.size(); ++i) {
       const MonteCarloEstimatorResult& src = p.result.estimators[i];
       MonteCarloEstimatorResult& dst = r.estimators[i];
       if (src.name != dst.name)
-        throw io::InputError(p.path, 0, "expected the same estimators as " + first.path);
+        throw core::InputError(p.path, 0, "expected the same estimators as " + first.path);
       try {
         dst.accumulator.merge(src.accumulator);
       } catch (const std::invalid_argument& ex) {
-        throw io::InputError(p.path, 0, src.name + ": " + ex.what());
+        throw core::InputError(p.path, 0, src.name + ": " + ex.what());
       }
       dst.cpu_time_s += src.cpu_time_s;
       dst.outliers_rejected += src.outliers_rejected;
@@ -170,7 +170,7 @@ MergedStudy mergePartials(const std::vector<std::string>& paths) {
     m.threads = std::max(m.threads, p.threads);
   }
   if (next != total)
-    throw io::InputError(parts.back().path, 0,
+    throw core::InputError(parts.back().path, 0,
                          "expected partials covering all " + std::to_string(total) +
                              " runs of the study (runs " + std::to_string(next) + ".." +
                              std::to_string(total - 1) + " are missing)");

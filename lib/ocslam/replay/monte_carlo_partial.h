@@ -31,7 +31,7 @@ struct MergedStudy {
   int threads = 0;  ///< the most any partial used
 };
 
-/// Loads and merges partial results. Throws io::InputError (file: what was expected) for a
+/// Loads and merges partial results. Throws core::InputError (file: what was expected) for a
 /// file that is not a partial, partials of different studies, overlapping run ranges, or runs
 /// of the study that no partial covers.
 MergedStudy mergePartials(const std::vector<std::string>& paths);

@@ -10,12 +10,12 @@ namespace {
 /// The robot after one EKF propagation of the estimator's current robot block (Phi_R and G_R at
 /// the current estimate): what the next ids are guessed against.
 association::RobotPrediction predictRobot(const estimators::SlamState& s,
-                                          const models::MotionModel& motion, const core::Step& prev,
+                                          const core::MotionModel& motion, const core::Step& prev,
                                           double dt) {
   association::RobotPrediction robot;
   const core::Pose2 x = s.robot();
   robot.x = motion.propagate(x, prev.control, dt);
-  robot.Phi = models::MotionModel::robotJacobian(x.head<2>(), robot.x.head<2>());
+  robot.Phi = core::MotionModel::robotJacobian(x.head<2>(), robot.x.head<2>());
   const ControlJac G = motion.noiseJacobian(x(2), prev.control, dt);
   robot.P_RR = robot.Phi * s.robotCov() * robot.Phi.transpose() + G * prev.Q * G.transpose();
   return robot;

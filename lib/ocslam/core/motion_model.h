@@ -15,7 +15,7 @@
 #include "ocslam/core/pose2.h"
 #include "ocslam/core/types.h"
 
-namespace ocslam::models {
+namespace ocslam::core {
 
 /// The body-frame pose increment of one propagation.
 struct BodyIncrement {
@@ -52,4 +52,4 @@ class MotionModel {
 
 using MotionModelPtr = std::shared_ptr<const MotionModel>;
 
-}  // namespace ocslam::models
+}  // namespace ocslam::core

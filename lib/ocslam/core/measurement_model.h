@@ -12,7 +12,7 @@
 #include "ocslam/core/pose2.h"
 #include "ocslam/core/types.h"
 
-namespace ocslam::models {
+namespace ocslam::core {
 
 class MeasurementModel {
  public:
@@ -48,4 +48,4 @@ class MeasurementModel {
 
 using MeasurementModelPtr = std::shared_ptr<const MeasurementModel>;
 
-}  // namespace ocslam::models
+}  // namespace ocslam::core

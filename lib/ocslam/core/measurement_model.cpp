@@ -1,6 +1,6 @@
-#include "ocslam/models/measurement_model.h"
+#include "ocslam/core/measurement_model.h"
 
-namespace ocslam::models {
+namespace ocslam::core {
 
 MeasVec MeasurementModel::predict(const core::Pose2& x_R, const Eigen::Vector2d& p_L) const {
   const Eigen::Vector2d r = core::rotation(x_R(2)).transpose() * (p_L - x_R.head<2>());
@@ -29,4 +29,4 @@ void MeasurementModel::jacobians(double phi, const Eigen::Vector2d& dp, MeasJacR
   *H_L = A;
 }
 
-}  // namespace ocslam::models
+}  // namespace ocslam::core

@@ -6,7 +6,7 @@
 #include <stdexcept>
 #include <string>
 
-namespace ocslam::io {
+namespace ocslam::core {
 
 class InputError : public std::runtime_error {
  public:
@@ -27,4 +27,4 @@ class InputError : public std::runtime_error {
 /// Exit status for bad input (apps).
 constexpr int kExitBadInput = 2;
 
-}  // namespace ocslam::io
+}  // namespace ocslam::core

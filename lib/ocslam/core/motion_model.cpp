@@ -1,6 +1,6 @@
-#include "ocslam/models/motion_model.h"
+#include "ocslam/core/motion_model.h"
 
-namespace ocslam::models {
+namespace ocslam::core {
 
 core::Pose2 MotionModel::propagate(const core::Pose2& x, const ControlVec& o, double dt) const {
   const BodyIncrement inc = increment(o, dt);
@@ -27,4 +27,4 @@ ControlJac MotionModel::noiseJacobian(double phi, const ControlVec& o, double dt
   return G;
 }
 
-}  // namespace ocslam::models
+}  // namespace ocslam::core

@@ -1,4 +1,4 @@
-#include "ocslam/estimators/estimator_factory.h"
+#include "ocslam/registry/estimator_registry.h"
 
 #include <algorithm>
 #include <sstream>
@@ -7,9 +7,18 @@
 #include "ocslam/estimators/constant_size_ukf.h"
 #include "ocslam/estimators/ekf.h"
 #include "ocslam/estimators/full_state_ukf.h"
-#include "ocslam/estimators/isam_like.h"
+#include "ocslam/batch/isam_like.h"
 
-namespace ocslam::estimators {
+namespace ocslam::registry {
+
+using estimators::ConstantSizeUkf;
+using estimators::Ekf;
+using estimators::Estimator;
+using estimators::EstimatorOptions;
+using estimators::FullStateUkf;
+using estimators::LinearizationPoint;
+using estimators::RegressionPolicy;
+using batch::IsamLike;
 
 bool onlyWhenNamed(const std::string& name) { return name == "isam-like"; }
 
@@ -62,4 +71,4 @@ std::vector<std::string> parseEstimatorList(const std::string& list, bool has_tr
   return out;
 }
 
-}  // namespace ocslam::estimators
+}  // namespace ocslam::registry

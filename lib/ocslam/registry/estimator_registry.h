@@ -7,12 +7,12 @@
 
 #include "ocslam/estimators/estimator.h"
 
-namespace ocslam::estimators {
+namespace ocslam::registry {
 
 /// Every estimator name, in report order.
 const std::vector<std::string>& estimatorNames();
 /// Builds an estimator by name; throws std::invalid_argument for an unknown name.
-std::unique_ptr<Estimator> makeEstimator(const std::string& name, const EstimatorOptions& options);
+std::unique_ptr<estimators::Estimator> makeEstimator(const std::string& name, const estimators::EstimatorOptions& options);
 /// True for the estimators "all" leaves out: isam-like (a smoother, far slower than the
 /// filters) runs only when named ("all,isam-like").
 bool onlyWhenNamed(const std::string& name);
@@ -21,4 +21,4 @@ bool onlyWhenNamed(const std::string& name);
 /// std::invalid_argument on unknown names.
 std::vector<std::string> parseEstimatorList(const std::string& list, bool has_truth);
 
-}  // namespace ocslam::estimators
+}  // namespace ocslam::registry

@@ -1,4 +1,4 @@
-#include "ocslam/estimators/isam_like.h"
+#include "ocslam/batch/isam_like.h"
 
 #include <time.h>
 
@@ -12,7 +12,12 @@
 #include "ocslam/batch/factors.h"
 #include "ocslam/core/angles.h"
 
-namespace ocslam::estimators {
+namespace ocslam::batch {
+
+using estimators::EstimatorOptions;
+using estimators::ObservationOutcome;
+using estimators::SlamState;
+
 namespace {
 
 double threadCpu() {
@@ -118,7 +123,7 @@ void IsamLike::propagate(const ControlVec& o, const ControlCov& Q, double dt,
 
   // Between re-solves the joint marginal of [newest pose; landmarks] is propagated as (32)-(33):
   // P_RR <- Phi_R P_RR Phi_R^T + G_R Q G_R^T, P_RL <- Phi_R P_RL (Std-EKF Jacobians).
-  const Eigen::Matrix3d Phi = models::MotionModel::robotJacobian(x_prev.head<2>(), x_new.head<2>());
+  const Eigen::Matrix3d Phi = core::MotionModel::robotJacobian(x_prev.head<2>(), x_new.head<2>());
   const ControlJac G = motion_->noiseJacobian(x_prev(2), o, dt);
   auto P = state_.cov();
   const int n = state_.dim();
@@ -308,4 +313,4 @@ void IsamLike::fullSolve() {
   isam_counters_.covariance_cpu_s += threadCpu() - t1;
 }
 
-}  // namespace ocslam::estimators
+}  // namespace ocslam::batch

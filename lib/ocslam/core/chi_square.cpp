@@ -1,9 +1,9 @@
-#include "ocslam/eval/chi_square.h"
+#include "ocslam/core/chi_square.h"
 
 #include <cmath>
 #include <stdexcept>
 
-namespace ocslam::eval {
+namespace ocslam::core {
 namespace {
 
 // Regularised lower incomplete gamma P(a, x): series for x < a + 1, continued fraction else.
@@ -55,4 +55,4 @@ double chiSquareQuantile(double p, double dof) {
   return 0.5 * (lo + hi);
 }
 
-}  // namespace ocslam::eval
+}  // namespace ocslam::core

@@ -23,7 +23,7 @@
 
 #include "ocslam/estimators/estimator.h"
 
-namespace ocslam::estimators {
+namespace ocslam::batch {
 
 struct IsamLikeOptions {
   int resolve_every = 100;  ///< N: full re-solve period in steps (paper's iSAM: 100)
@@ -46,16 +46,16 @@ struct IsamLikeCounters {
   std::vector<int> full_solve_steps;  ///< the step (pose index) of every full re-solve
 };
 
-class IsamLike final : public Estimator {
+class IsamLike final : public estimators::Estimator {
  public:
-  explicit IsamLike(EstimatorOptions options, IsamLikeOptions isam = {});
+  explicit IsamLike(estimators::EstimatorOptions options, IsamLikeOptions isam = {});
   ~IsamLike() override;
 
   std::string name() const override { return "isam-like"; }
   void reset(const core::Recording& recording) override;
   void propagate(const ControlVec& o, const ControlCov& Q, double dt,
                  const std::vector<int>& next_ids) override;
-  ObservationOutcome observe(const core::Observation& obs) override;
+  estimators::ObservationOutcome observe(const core::Observation& obs) override;
 
   const IsamLikeOptions& isamOptions() const { return isam_; }
   const IsamLikeCounters& isamCounters() const { return isam_counters_; }
@@ -71,4 +71,4 @@ class IsamLike final : public Estimator {
   std::unique_ptr<Graph> graph_;
 };
 
-}  // namespace ocslam::estimators
+}  // namespace ocslam::batch
