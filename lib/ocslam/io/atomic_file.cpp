@@ -1,19 +1,53 @@
 #include "ocslam/io/atomic_file.h"
 
+#include <fcntl.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
-#include <algorithm>
+#include <array>
+#include <atomic>
+#include <cerrno>
+#include <climits>
 #include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <filesystem>
 #include <mutex>
 #include <stdexcept>
+#include <utility>
 
 namespace ocslam::io {
 namespace {
 
 std::mutex g_mutex;
 std::vector<std::string> g_inputs;
-std::vector<std::string> g_open_temporaries;
+
+// Temporaries still on disk, in fixed slots so that a signal handler can unlink them without
+// allocating or locking.
+constexpr std::size_t kSlots = 256;
+std::array<std::array<char, PATH_MAX>, kSlots> g_slot_path;
+std::array<std::atomic<bool>, kSlots> g_slot_used{};
+
+int addTemporary(const std::string& path) {
+  for (std::size_t i = 0; i < kSlots; ++i) {
+    bool expected = false;
+    if (g_slot_used[i].load() || path.size() >= PATH_MAX) continue;
+    std::memcpy(g_slot_path[i].data(), path.c_str(), path.size() + 1);
+    if (g_slot_used[i].compare_exchange_strong(expected, true)) return static_cast<int>(i);
+  }
+  throw std::runtime_error(path + ": too many output files open at once");
+}
+
+void dropTemporary(const std::string& path) {
+  for (std::size_t i = 0; i < kSlots; ++i)
+    if (g_slot_used[i].load() && path == g_slot_path[i].data()) g_slot_used[i].store(false);
+}
+
+// The open batch, if any: (temporary, final) pairs waiting for their rename.
+bool g_batch_open = false;
+std::vector<std::pair<std::string, std::string>> g_batch;
+
+std::string errnoText(int e) { return std::strerror(e); }
 
 bool sameFile(const std::string& a, const std::string& b) {
   struct stat sa {
@@ -22,50 +56,156 @@ bool sameFile(const std::string& a, const std::string& b) {
   return sa.st_dev == sb.st_dev && sa.st_ino == sb.st_ino;
 }
 
+/// The file a write to `path` replaces: `path` itself, or the target of the symlink(s) it names.
+std::string resolveTarget(const std::string& path) {
+  struct stat ls {};
+  if (::lstat(path.c_str(), &ls) != 0 || !S_ISLNK(ls.st_mode)) return path;
+  char buf[PATH_MAX];
+  if (::realpath(path.c_str(), buf) != nullptr) return buf;
+  // A dangling link: write where it points.
+  std::error_code ec;
+  const std::filesystem::path link = std::filesystem::read_symlink(path, ec);
+  if (ec) throw std::runtime_error(path + ": cannot resolve the symlink (" + ec.message() + ")");
+  return link.is_absolute() ? link.string()
+                            : (std::filesystem::path(path).parent_path() / link).string();
+}
+
+bool writeAll(int fd, const std::string& data) {
+  const char* p = data.data();
+  std::size_t left = data.size();
+  while (left > 0) {
+    const ssize_t n = ::write(fd, p, left);
+    if (n < 0) {
+      if (errno == EINTR) continue;
+      return false;
+    }
+    p += n;
+    left -= static_cast<std::size_t>(n);
+  }
+  return true;
+}
+
 }  // namespace
 
 void registerInputPath(const std::string& path) {
   std::lock_guard<std::mutex> lock(g_mutex);
   g_inputs.push_back(path);
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec))
+    for (const auto& entry : std::filesystem::directory_iterator(path, ec))
+      g_inputs.push_back(entry.path().string());
 }
 
-AtomicFile::AtomicFile(const std::string& path)
-    : path_(path), tmp_(path + ".tmp." + std::to_string(::getpid())) {
+AtomicFile::AtomicFile(const std::string& path) : path_(path) {
+  if (path.empty()) throw std::runtime_error("an output path is empty");
+  target_ = resolveTarget(path);
   {
     std::lock_guard<std::mutex> lock(g_mutex);
     for (const std::string& in : g_inputs)
-      if (in == path || sameFile(in, path))
+      if (in == path || in == target_ || sameFile(in, path))
         throw std::runtime_error(path + ": refusing to overwrite an input file");
-    g_open_temporaries.push_back(tmp_);
-  }
-  out_.open(tmp_, std::ios::binary | std::ios::trunc);
-  if (!out_) {
-    std::lock_guard<std::mutex> lock(g_mutex);
-    g_open_temporaries.erase(
-        std::remove(g_open_temporaries.begin(), g_open_temporaries.end(), tmp_),
-        g_open_temporaries.end());
-    throw std::runtime_error(path + ": cannot create the output file");
   }
   out_.precision(17);
+
+  struct stat st {};
+  if (::stat(target_.c_str(), &st) == 0 && !S_ISREG(st.st_mode)) {
+    if (S_ISDIR(st.st_mode)) throw std::runtime_error(path + ": is a directory (expected a file)");
+    if (S_ISSOCK(st.st_mode)) throw std::runtime_error(path + ": is a socket; refusing to write");
+    // A device or a FIFO: written in place, never replaced. O_NONBLOCK makes opening a FIFO
+    // without a reader fail (ENXIO) instead of blocking; writes are blocking again after.
+    fd_ = ::open(target_.c_str(), O_WRONLY | O_NONBLOCK | O_CLOEXEC);
+    if (fd_ < 0)
+      throw std::runtime_error(
+          path + ": cannot open for writing (" +
+          (errno == ENXIO ? std::string("a FIFO nobody reads") : errnoText(errno)) + ")");
+    ::fcntl(fd_, F_SETFL, ::fcntl(fd_, F_GETFL) & ~O_NONBLOCK);
+    return;
+  }
+
+  const std::filesystem::path dir = std::filesystem::path(target_).parent_path();
+  static std::atomic<unsigned> counter{0};
+  for (int attempt = 0; attempt < 10000 && fd_ < 0; ++attempt) {
+    const std::string name =
+        ".ocslam-" + std::to_string(::getpid()) + "-" + std::to_string(counter++) + ".tmp";
+    tmp_ = (dir.empty() ? std::filesystem::path(name) : dir / name).string();
+    fd_ = ::open(tmp_.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC, 0666);
+    if (fd_ < 0 && errno != EEXIST)
+      throw std::runtime_error(path + ": cannot create the output file (" + errnoText(errno) + ")");
+  }
+  if (fd_ < 0) throw std::runtime_error(path + ": cannot create a temporary output file");
+  try {
+    addTemporary(tmp_);
+  } catch (...) {
+    ::close(fd_);
+    ::unlink(tmp_.c_str());
+    throw;
+  }
 }
 
 AtomicFile::~AtomicFile() {
-  if (!committed_) {
-    out_.close();
-    std::remove(tmp_.c_str());
+  if (fd_ >= 0) ::close(fd_);
+  if (!committed_ && !tmp_.empty()) {
+    ::unlink(tmp_.c_str());
+    dropTemporary(tmp_);
   }
-  std::lock_guard<std::mutex> lock(g_mutex);
-  g_open_temporaries.erase(std::remove(g_open_temporaries.begin(), g_open_temporaries.end(), tmp_),
-                           g_open_temporaries.end());
 }
 
 void AtomicFile::commit() {
-  out_.flush();
-  if (!out_) throw std::runtime_error(path_ + ": write error");
-  out_.close();
-  if (std::rename(tmp_.c_str(), path_.c_str()) != 0)
-    throw std::runtime_error(path_ + ": cannot rename the temporary output into place");
+  if (committed_) return;
+  const std::string data = out_.str();
+  const bool written = writeAll(fd_, data);
+  const int write_errno = errno;
+  const int closed = ::close(fd_);
+  fd_ = -1;
+  if (!written) throw std::runtime_error(path_ + ": write error (" + errnoText(write_errno) + ")");
+  if (closed != 0) throw std::runtime_error(path_ + ": write error (" + errnoText(errno) + ")");
+  if (tmp_.empty()) {  // written in place
+    committed_ = true;
+    return;
+  }
+  std::lock_guard<std::mutex> lock(g_mutex);
+  if (g_batch_open) {
+    g_batch.emplace_back(tmp_, target_);
+    committed_ = true;  // the batch owns the temporary now
+    return;
+  }
+  if (std::rename(tmp_.c_str(), target_.c_str()) != 0)
+    throw std::runtime_error(path_ + ": cannot rename the temporary output into place (" +
+                             errnoText(errno) + ")");
+  dropTemporary(tmp_);
   committed_ = true;
+}
+
+OutputBatch::OutputBatch() {
+  std::lock_guard<std::mutex> lock(g_mutex);
+  if (g_batch_open) throw std::logic_error("OutputBatch: a batch is already open");
+  g_batch_open = true;
+  g_batch.clear();
+}
+
+OutputBatch::~OutputBatch() {
+  std::lock_guard<std::mutex> lock(g_mutex);
+  for (const auto& [tmp, target] : g_batch) {
+    ::unlink(tmp.c_str());
+    dropTemporary(tmp);
+  }
+  g_batch.clear();
+  g_batch_open = false;
+}
+
+std::vector<std::string> OutputBatch::commit() {
+  std::lock_guard<std::mutex> lock(g_mutex);
+  std::vector<std::string> done;
+  for (const auto& [tmp, target] : g_batch) {
+    if (std::rename(tmp.c_str(), target.c_str()) != 0)
+      throw std::runtime_error(target + ": cannot rename the temporary output into place (" +
+                               errnoText(errno) + ")");
+    dropTemporary(tmp);
+    done.push_back(target);
+  }
+  g_batch.clear();
+  g_batch_open = false;
+  return done;
 }
 
 void writeFileAtomically(const std::string& path, const std::string& content) {
@@ -75,8 +215,9 @@ void writeFileAtomically(const std::string& path, const std::string& content) {
 }
 
 void removeOpenTemporaries() {
-  // Called on the way out of a signal: no locking (the lock may be held by the interrupted code).
-  for (const std::string& t : g_open_temporaries) ::unlink(t.c_str());
+  // Called on the way out of a signal: no locking, no allocation.
+  for (std::size_t i = 0; i < kSlots; ++i)
+    if (g_slot_used[i].load()) ::unlink(g_slot_path[i].data());
 }
 
 }  // namespace ocslam::io

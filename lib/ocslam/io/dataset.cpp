@@ -4,6 +4,7 @@
 #include <stdexcept>
 
 #include "ocslam/io/corner_log.h"
+#include "ocslam/io/input_file.h"
 #include "ocslam/io/line_reader.h"
 
 namespace ocslam::io {
@@ -32,18 +33,21 @@ DatasetFormat datasetFormatFromName(const std::string& name) {
 
 DatasetFormat detectDatasetFormat(const std::string& path) {
   namespace fs = std::filesystem;
-  if (fs::is_directory(path)) {
-    if (fs::exists(fs::path(path) / "Barcodes.dat")) return DatasetFormat::kMrclam;
-    if (fs::exists(fs::path(path) / "vp_laser_trees.txt")) return DatasetFormat::kVictoriaRaw;
-    throw core::InputError(path, 0,
-                     "cannot tell the format of this folder (expected Barcodes.dat for MRCLAM or "
-                     "vp_laser_trees.txt for Victoria Park raw); give --format");
+  std::error_code ec;
+  if (inputKind(path) == InputKind::kDirectory) {
+    if (fs::exists(fs::path(path) / "Barcodes.dat", ec)) return DatasetFormat::kMrclam;
+    if (fs::exists(fs::path(path) / "vp_laser_trees.txt", ec)) return DatasetFormat::kVictoriaRaw;
+    throw core::InputError(
+        path, 0,
+        "cannot tell the format of this folder (expected Barcodes.dat for MRCLAM or "
+        "vp_laser_trees.txt for Victoria Park raw); give --format");
   }
   LineReader reader(path);
   if (!reader.next())
-    throw core::InputError(path, reader.lineNumber() + 1,
-                     "no records (expected 'FORMAT corner-log 1', ODOMETRY or LANDMARK as the "
-                     "first record; give --format for other inputs)");
+    throw core::InputError(
+        path, reader.lineNumber() + 1,
+        "no records (expected 'FORMAT corner-log 1', ODOMETRY or LANDMARK as the "
+        "first record; give --format for other inputs)");
   const std::string first(reader.token(0));
   if (first == "FORMAT") return DatasetFormat::kCornerLog;
   if (first == "ODOMETRY" || first == "LANDMARK") return DatasetFormat::kVictoriaIsam;

@@ -2,18 +2,44 @@
 
 #include <algorithm>
 #include <fstream>
-#include <sstream>
+#include <iterator>
 
 #include "ocslam/core/input_error.h"
+#include "ocslam/io/atomic_file.h"
+#include "ocslam/io/input_file.h"
 
 namespace ocslam::io {
+namespace {
 
-nlohmann::json loadJsonFile(const std::string& path) {
+/// nlohmann's message without its "[json.exception.x.n]" prefix, cut to `max_chars` (a hostile
+/// file's 100 MB number is not echoed whole).
+std::string shortMessage(const std::string& what, std::size_t max_chars = 160) {
+  std::string m = what;
+  if (!m.empty() && m.front() == '[') {
+    const auto close = m.find("] ");
+    if (close != std::string::npos) m = m.substr(close + 2);
+  }
+  if (m.size() > max_chars) m = m.substr(0, max_chars) + "...";
+  return m;
+}
+
+}  // namespace
+
+nlohmann::json loadJsonFile(const std::string& path, std::size_t max_bytes) {
+  requireRegularFile(path);
+  registerInputPath(path);
   std::ifstream in(path, std::ios::binary);
   if (!in) throw core::InputError(path, 0, "expected a readable JSON file");
-  std::stringstream ss;
-  ss << in.rdbuf();
-  const std::string text = ss.str();
+  std::string text;
+  char buf[1 << 16];
+  while (in.read(buf, sizeof buf) || in.gcount() > 0) {
+    text.append(buf, static_cast<std::size_t>(in.gcount()));
+    if (text.size() > max_bytes)
+      throw core::InputError(path, 0,
+                             "is larger than " + std::to_string(max_bytes) +
+                                 " bytes (expected an ocslam result file)");
+  }
+  if (in.bad()) throw core::InputError(path, 0, "read error");
   try {
     return nlohmann::json::parse(text);
   } catch (const nlohmann::json::parse_error& e) {
@@ -22,7 +48,10 @@ nlohmann::json loadJsonFile(const std::string& path) {
     std::string what = e.what();
     const auto colon = what.rfind(": ");  // drop nlohmann's "[json.exception...] ... at line"
     if (colon != std::string::npos) what = what.substr(colon + 2);
-    throw core::InputError(path, line, "expected JSON (" + what + ")");
+    throw core::InputError(path, line, "expected JSON (" + shortMessage(what) + ")");
+  } catch (const nlohmann::json::exception& e) {
+    // out_of_range (a number like 1e400) and the like: no byte position is known.
+    throw core::InputError(path, 0, "expected JSON (" + shortMessage(e.what()) + ")");
   }
 }
 

@@ -7,13 +7,15 @@
 #include <cstdlib>
 #include <filesystem>
 
+#include "ocslam/io/atomic_file.h"
+#include "ocslam/io/input_file.h"
+
 namespace ocslam::io {
 
 LineReader::LineReader(const std::string& path, char comment, std::size_t max_line_bytes)
     : path_(path), comment_(comment), max_line_bytes_(max_line_bytes) {
-  std::error_code ec;
-  if (std::filesystem::is_directory(path, ec))
-    throw core::InputError(path, 0, "is a directory (expected a file)");
+  requireRegularFile(path);
+  registerInputPath(path);  // every file a loader reads is an input no output may replace
   in_.open(path, std::ios::binary);
   if (!in_) throw core::InputError(path, 0, "cannot open the file for reading");
 }
@@ -78,7 +80,9 @@ bool LineReader::next() {
   }
 }
 
-void LineReader::fail(const std::string& what) const { throw core::InputError(path_, line_no_, what); }
+void LineReader::fail(const std::string& what) const {
+  throw core::InputError(path_, line_no_, what);
+}
 
 void LineReader::failByte(std::size_t column) const {
   const unsigned char c = static_cast<unsigned char>(line_[column]);
