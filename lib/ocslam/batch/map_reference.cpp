@@ -6,8 +6,8 @@
 #include <stdexcept>
 
 #include "ocslam/core/angles.h"
-#include "ocslam/io/atomic_file.h"
 #include "ocslam/core/input_error.h"
+#include "ocslam/io/atomic_file.h"
 #include "ocslam/io/line_reader.h"
 
 namespace ocslam::batch {
@@ -30,8 +30,8 @@ class ReferenceParser {
   MapReference parse() {
     if (!in_.next())
       throw core::InputError(in_.path(), in_.lineNumber() + 1,
-                           std::string("expected '") + kMapReferenceFormatLine +
-                               "' as the first record, found the end of the file");
+                             std::string("expected '") + kMapReferenceFormatLine +
+                                 "' as the first record, found the end of the file");
     if (!(in_.size() == 3 && in_.token(0) == "FORMAT" && in_.token(1) == "ocslam-reference" &&
           in_.token(2) == "1"))
       in_.fail(std::string("expected '") + kMapReferenceFormatLine + "' as the first record");
@@ -53,7 +53,7 @@ class ReferenceParser {
     }
     if (ref_.poses.empty())
       throw core::InputError(in_.path(), in_.lineNumber() + 1,
-                           "expected at least one POSE record, found the end of the file");
+                             "expected at least one POSE record, found the end of the file");
     return std::move(ref_);
   }
 
@@ -73,6 +73,21 @@ class ReferenceParser {
     return v;
   }
 
+  /// A number within [-limit, limit] (io/line_reader.h value ranges).
+  double bounded(std::size_t i, const char* name, double limit) const {
+    const double v = number(i, name);
+    if (!(std::abs(v) <= limit))
+      in_.fail(std::string("expected ") + name + " within +-" + shortNumber(limit) + ", found '" +
+               std::string(in_.token(i).substr(0, 40)) + "' (docs/reliability.md, value ranges)");
+    return v;
+  }
+
+  static std::string shortNumber(double v) {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%g", v);
+    return buf;
+  }
+
   double variance(std::size_t i, const char* name) const {
     const double v = number(i, name);
     if (v < 0.0) in_.fail(std::string("expected a non-negative variance ") + name);
@@ -90,8 +105,9 @@ class ReferenceParser {
   void pose() {
     fields(5, "POSE t x y phi");
     ReferencePose p;
-    p.t = number(1, "t");
-    p.x = core::Pose2(number(2, "x"), number(3, "y"), number(4, "phi"));
+    p.t = bounded(1, "t", io::kMaxTime);
+    p.x = core::Pose2(bounded(2, "x", io::kMaxCoordinate), bounded(3, "y", io::kMaxCoordinate),
+                      number(4, "phi"));
     if (!(p.x(2) >= -core::kPi && p.x(2) <= core::kPi))
       in_.fail("expected phi in [-pi, pi], found " + std::string(in_.token(4)));
     if (!ref_.poses.empty() && p.t < ref_.poses.back().t)
@@ -117,7 +133,8 @@ class ReferenceParser {
     const int i = id(1);
     if (ref_.landmarks.count(i))
       in_.fail("expected each landmark id once, found " + std::to_string(i) + " again");
-    ref_.landmarks[i].p = Eigen::Vector2d(number(2, "x"), number(3, "y"));
+    ref_.landmarks[i].p =
+        Eigen::Vector2d(bounded(2, "x", io::kMaxCoordinate), bounded(3, "y", io::kMaxCoordinate));
     last_landmark_ = i;
   }
 

@@ -91,7 +91,7 @@ class CornerLogParser {
 
   /// Field i as a time; times of START, ODOM, CORNER and TRUTH never decrease.
   double timeField(std::size_t i) {
-    const double t = in_.number(i, "t");
+    const double t = in_.time(i, "t");
     if (have_time_ && t < last_time_)
       in_.fail("time " + str(in_.token(i)) + " decreases (expected >= " + numberText(last_time_) +
                ", the time on line " + std::to_string(last_time_line_) + ")");
@@ -125,7 +125,7 @@ class CornerLogParser {
           std::to_string(start_line_) + ")");
     start_time_ = timeField(1);
     rec_.start =
-        core::Pose2(in_.number(2, "x"), in_.number(3, "y"), core::wrapAngle(in_.number(4, "phi")));
+        core::Pose2(in_.coordinate(2, "x"), in_.coordinate(3, "y"), core::wrapAngle(in_.number(4, "phi")));
     const double sx = sigmaField(5, "sx"), sy = sigmaField(6, "sy"), sphi = sigmaField(7, "sphi");
     rec_.start_cov = Eigen::Vector3d(sx * sx, sy * sy, sphi * sphi).asDiagonal();
     start_line_ = in_.lineNumber();
@@ -150,7 +150,7 @@ class CornerLogParser {
     core::Step step;
     step.t = t;
     step.control.resize(2);
-    step.control << in_.number(2, "v"), in_.number(3, "w");
+    step.control << in_.rate(2, "v"), in_.rate(3, "w");
     const double sv = sigmaField(4, "sv"), sw = sigmaField(5, "sw");
     step.Q = Eigen::Vector2d(sv * sv, sw * sw).asDiagonal();
     rec_.steps.push_back(std::move(step));
@@ -170,7 +170,7 @@ class CornerLogParser {
                "; expected equal)");
     core::Observation obs;
     obs.landmark_id = idField(2);
-    const double range = in_.positive(3, "range");
+    const double range = in_.range(3, "range");
     const double bearing = core::wrapAngle(in_.number(4, "bearing"));
     const double sr = sigmaField(5, "sr"), sb = sigmaField(6, "sb");
     obs.z.resize(2);
@@ -189,7 +189,7 @@ class CornerLogParser {
       in_.fail("duplicate KNOWN id " + std::to_string(id) + " (first on line " +
                std::to_string(it->second) + "; expected each id once)");
     core::KnownLandmark known;
-    known.p = Eigen::Vector2d(in_.number(2, "x"), in_.number(3, "y"));
+    known.p = Eigen::Vector2d(in_.coordinate(2, "x"), in_.coordinate(3, "y"));
     known.sigma = sigmaField(4, "s");
     rec_.known[id] = known;
   }
@@ -209,7 +209,7 @@ class CornerLogParser {
                " (expected one TRUTH per ODOM; the first is on line " +
                std::to_string(truth_lines_.back()) + ")");
     truth_.back() =
-        core::Pose2(in_.number(2, "x"), in_.number(3, "y"), core::wrapAngle(in_.number(4, "phi")));
+        core::Pose2(in_.coordinate(2, "x"), in_.coordinate(3, "y"), core::wrapAngle(in_.number(4, "phi")));
     truth_lines_.back() = in_.lineNumber();
     ++truth_count_;
   }
@@ -222,7 +222,7 @@ class CornerLogParser {
     if (!inserted)
       in_.fail("duplicate TRUTH_CORNER id " + std::to_string(id) + " (first on line " +
                std::to_string(it->second) + "; expected each id once)");
-    rec_.truth_landmarks[id] = Eigen::Vector2d(in_.number(2, "x"), in_.number(3, "y"));
+    rec_.truth_landmarks[id] = Eigen::Vector2d(in_.coordinate(2, "x"), in_.coordinate(3, "y"));
   }
 
   void finish() {

@@ -156,6 +156,35 @@ double LineReader::nonNegative(std::size_t i, const char* name) const {
   return v;
 }
 
+double LineReader::bounded(std::size_t i, const char* name, double lo, double hi,
+                           const char* unit) const {
+  const double v = number(i, name);
+  if (!(v >= lo && v <= hi)) {
+    char range[96];
+    std::snprintf(range, sizeof range, "%g %s and %g %s", lo, unit, hi, unit);
+    fail(std::string(name) + " is out of range (expected between " + range + ", found " +
+         std::string(tokens_[i].substr(0, 40)) + "; docs/reliability.md, value ranges)");
+  }
+  return v;
+}
+
+double LineReader::coordinate(std::size_t i, const char* name) const {
+  return bounded(i, name, -kMaxCoordinate, kMaxCoordinate, "m");
+}
+
+double LineReader::time(std::size_t i, const char* name) const {
+  return bounded(i, name, -kMaxTime, kMaxTime, "s");
+}
+
+double LineReader::range(std::size_t i, const char* name) const {
+  positive(i, name);  // "must be positive" for zero and negative ranges, as before
+  return bounded(i, name, kMinRange, kMaxCoordinate, "m");
+}
+
+double LineReader::rate(std::size_t i, const char* name) const {
+  return bounded(i, name, -kMaxRate, kMaxRate, "per s");
+}
+
 std::int64_t LineReader::integer(std::size_t i, const char* name, std::int64_t lo,
                                  std::int64_t hi) const {
   std::int64_t v = 0;

@@ -14,6 +14,14 @@
 
 namespace ocslam::io {
 
+// Value ranges every loader enforces (docs/reliability.md, "Value ranges"). They are far beyond
+// any real recording and keep every product, square and inverse the estimators, the MAP solver
+// and the metrics form finite.
+inline constexpr double kMaxCoordinate = 1e6;  ///< m: positions, offsets, ranges
+inline constexpr double kMaxTime = 1e10;       ///< s: time stamps (Unix time fits)
+inline constexpr double kMinRange = 1e-6;      ///< m: smallest measured range
+inline constexpr double kMaxRate = 1e4;        ///< m/s or rad/s: odometry speeds and turn rates
+
 class LineReader {
  public:
   /// Opens `path`; throws core::InputError(path, 0, ...) if it cannot be read or is a directory.
@@ -41,6 +49,16 @@ class LineReader {
   double positive(std::size_t i, const char* name) const;
   /// Token i as a finite, non-negative double.
   double nonNegative(std::size_t i, const char* name) const;
+  /// Token i as a finite double within [lo, hi] (`unit` names the unit in the message).
+  double bounded(std::size_t i, const char* name, double lo, double hi, const char* unit) const;
+  /// A position coordinate or offset: |v| <= kMaxCoordinate.
+  double coordinate(std::size_t i, const char* name) const;
+  /// A time stamp: |t| <= kMaxTime.
+  double time(std::size_t i, const char* name) const;
+  /// A measured range: kMinRange <= r <= kMaxCoordinate ("must be positive" below zero).
+  double range(std::size_t i, const char* name) const;
+  /// A speed or turn rate (m/s, rad/s): |v| <= kMaxRate.
+  double rate(std::size_t i, const char* name) const;
   /// Token i as an integer within [lo, hi].
   std::int64_t integer(std::size_t i, const char* name, std::int64_t lo, std::int64_t hi) const;
 

@@ -78,7 +78,7 @@ std::map<int, Eigen::Vector2d> readLandmarkTruth(const std::string& path) {
     const int subject = static_cast<int>(in.integer(0, "subject", 1, 100000));
     if (subject <= kRobotCount)
       in.fail("subject " + std::to_string(subject) + " is a robot (1-5), not a landmark");
-    const Eigen::Vector2d p(in.number(1, "x"), in.number(2, "y"));
+    const Eigen::Vector2d p(in.coordinate(1, "x"), in.coordinate(2, "y"));
     in.nonNegative(3, "sd_x");
     in.nonNegative(4, "sd_y");
     if (!landmarks.emplace(subject, p).second)
@@ -94,7 +94,7 @@ std::vector<OdometryRow> readOdometry(const std::string& path, MrclamReport* rep
   std::vector<OdometryRow> rows;
   while (in.next()) {
     in.expectFields(3, "odometry row (time v w)");
-    OdometryRow row{in.number(0, "time"), in.number(1, "v"), in.number(2, "w")};
+    OdometryRow row{in.time(0, "time"), in.rate(1, "v"), in.rate(2, "w")};
     const bool repeat = checkTimeOrder(in, row.t, rows.empty() ? 0.0 : rows.back().t, rows.empty());
     ++report->odometry_rows;
     if (repeat) {
@@ -118,9 +118,9 @@ std::vector<Sighting> readSightings(const std::string& path, const std::map<int,
   while (in.next()) {
     in.expectFields(4, "measurement row (time barcode range bearing)");
     Sighting s;
-    s.t = in.number(0, "time");
+    s.t = in.time(0, "time");
     const int barcode = static_cast<int>(in.integer(1, "barcode", 0, INT_MAX));
-    s.range = in.positive(2, "range");
+    s.range = in.range(2, "range");
     s.bearing = in.number(3, "bearing");
     if (std::abs(s.bearing) > core::kPi) in.fail("bearing must be within [-pi, pi]");
     s.line = in.lineNumber();
@@ -152,8 +152,8 @@ std::vector<ViconRow> readVicon(const std::string& path) {
   while (in.next()) {
     in.expectFields(4, "ground-truth row (time x y theta)");
     ViconRow row;
-    row.t = in.number(0, "time");
-    row.pose << in.number(1, "x"), in.number(2, "y"), in.number(3, "theta");
+    row.t = in.time(0, "time");
+    row.pose << in.coordinate(1, "x"), in.coordinate(2, "y"), in.number(3, "theta");
     row.line = in.lineNumber();
     checkTimeOrder(in, row.t, rows.empty() ? 0.0 : rows.back().t, rows.empty());
     rows.push_back(row);

@@ -9,7 +9,7 @@ std::vector<core::PositionFix> loadPositionFixes(const std::string& path) {
   std::vector<core::PositionFix> fixes;
   while (reader.next()) {
     reader.expectFields(3, "a position fix (t x y)");
-    core::PositionFix f{reader.number(0, "t"), reader.number(1, "x"), reader.number(2, "y")};
+    core::PositionFix f{reader.time(0, "t"), reader.coordinate(1, "x"), reader.coordinate(2, "y")};
     if (!fixes.empty() && f.t <= fixes.back().t)
       reader.fail("times must increase (previous fix at " + std::to_string(fixes.back().t) + ")");
     fixes.push_back(f);

@@ -88,7 +88,7 @@ class GraphBuilder {
     const int i = readId(in, 1, "pose id i");
     const int j = readId(in, 2, "pose id j");
     ControlVec o(3);
-    o << in.number(3, "dx"), in.number(4, "dy"), in.number(5, "dth");
+    o << in.coordinate(3, "dx"), in.coordinate(4, "dy"), in.bounded(5, "dth", -kMaxRate, kMaxRate, "rad");
     const Eigen::Matrix3d Q = readNoise<3>(in, 6, options_.noise, "ODOMETRY");
 
     if (rec_.steps.empty()) {
@@ -118,7 +118,7 @@ class GraphBuilder {
     const int i = readId(in, 1, "pose id i");
     const int l = readId(in, 2, "landmark id l");
     MeasVec z(2);
-    z << in.number(3, "x"), in.number(4, "y");
+    z << in.coordinate(3, "x"), in.coordinate(4, "y");
     const Eigen::Matrix2d R = readNoise<2>(in, 5, options_.noise, "LANDMARK");
 
     const auto pose = pose_step_.find(i);

@@ -38,7 +38,7 @@ std::vector<VictoriaOdometrySample> readOdometry(const std::string& path) {
   std::vector<VictoriaOdometrySample> rows;
   while (in.next()) {
     in.expectFields(3, "odometry row (time speed steering)");
-    VictoriaOdometrySample s{in.number(0, "time"), in.number(1, "speed"), in.number(2, "steering")};
+    VictoriaOdometrySample s{in.time(0, "time"), in.rate(1, "speed"), in.number(2, "steering")};
     if (!(std::abs(s.steering) < core::kPi / 2)) in.fail("steering must be within (-pi/2, pi/2)");
     checkIncreasing(in, s.t, rows.empty() ? 0.0 : rows.back().t, rows.empty());
     rows.push_back(s);
@@ -53,7 +53,7 @@ std::vector<VictoriaLaserScan> readScans(const std::string& path, int max_scans)
   while ((max_scans < 0 || static_cast<int>(scans.size()) < max_scans) && in.next()) {
     in.expectAtLeast(2, "laser row (time n r1 a1 d1 ... rn an dn)");
     VictoriaLaserScan scan;
-    scan.t = in.number(0, "time");
+    scan.t = in.time(0, "time");
     scan.line = in.lineNumber();
     const int n = static_cast<int>(in.integer(1, "n", 0, kMaxDetectionsPerScan));
     in.expectFields(2 + 3 * static_cast<std::size_t>(n),
@@ -63,7 +63,7 @@ std::vector<VictoriaLaserScan> readScans(const std::string& path, int max_scans)
     for (int k = 0; k < n; ++k) {
       const std::size_t f = 2 + 3 * static_cast<std::size_t>(k);
       VictoriaTreeDetection d;
-      d.range = in.positive(f, "range");
+      d.range = in.range(f, "range");
       const double angle = in.number(f + 1, "laser angle");
       if (angle < 0.0 || angle > core::kPi) in.fail("laser angle must be within [0, pi]");
       d.bearing = core::wrapAngle(angle - core::kPi / 2);
@@ -81,7 +81,7 @@ std::vector<VictoriaGpsFix> readGps(const std::string& path) {
   std::vector<VictoriaGpsFix> rows;
   while (in.next()) {
     in.expectFields(3, "GPS row (time x y)");
-    VictoriaGpsFix g{in.number(0, "time"), in.number(1, "x"), in.number(2, "y")};
+    VictoriaGpsFix g{in.time(0, "time"), in.coordinate(1, "x"), in.coordinate(2, "y")};
     checkIncreasing(in, g.t, rows.empty() ? 0.0 : rows.back().t, rows.empty());
     rows.push_back(g);
   }
