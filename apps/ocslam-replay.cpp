@@ -201,7 +201,7 @@ int main(int argc, char** argv) {
       std::vector<std::string> args = {"replay",   "--csv",       out_dir,
                                        "--out",    plot_dir,      "--title",
                                        plot_title, "--reference", scored ? reference.kind : "none"};
-      if (fmt == io::DatasetFormat::kVictoriaIsam)  // its t is the step index (docs/formats.md)
+      if (fmt == io::DatasetFormat::kVictoriaIsam)  // its t is the step index (docs/datasets.md)
         args.insert(args.end(), {"--time-label", "pose index (the graph has no times)"});
       for (const auto& run : runs) args.push_back(run.report.name);
       return app::runPlotScript(app::toolsDir(), args);

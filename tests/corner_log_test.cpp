@@ -21,7 +21,7 @@ namespace {
 using testing::TempDir;
 using testing::writeFile;
 
-// The example of corner-log-format.md, verbatim.
+// The example of docs/formats.md, "Corner log (corner-log 1)", verbatim.
 const char* kFormatDocExample =
     "# 4 seconds of a robot driving straight, seeing one corner twice\n"
     "FORMAT corner-log 1\n"

@@ -87,7 +87,7 @@ struct MapOptions {
   Gauge gauge = Gauge::kAuto;
   double tiny_start_sigma = 1e-4;  ///< m and rad, for Gauge::kAuto
   /// Floor of the odometry increment covariance's eigenvalues (m, rad): the stiff sigma of the
-  /// direction a rank-2 motion model cannot move (map-notes: 1e-6 m changes the solution by
+  /// direction a rank-2 motion model cannot move (docs/map.md: 1e-6 m changes the solution by
   /// less than 1e-6 m; far stiffer fails to converge).
   double lateral_sigma = 1e-6;
   /// Continuation for models with such a direction: solve with stiff sigma lateral_sigma_start,

@@ -19,7 +19,7 @@
 
 namespace ocslam::estimators {
 
-/// n + kappa of every transform (docs/conventions.md): 3.
+/// n + kappa of every transform (docs/conventions.md, "Unscented transforms"): 3.
 constexpr double kUnscentedNPlusKappa = 3.0;
 
 struct UnscentedWeights {

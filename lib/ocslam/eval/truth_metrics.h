@@ -1,7 +1,7 @@
 #pragma once
 // Error statistics against a reference (the truth of a simulation): per-step squared errors and
 // NEES of one run, their summaries, and the Monte-Carlo averages of the paper's Tables I-II.
-//   Errors are reference minus estimate, heading error wrapped (docs/conventions.md).
+//   Errors are reference minus estimate, heading error wrapped (docs/conventions.md, "Metrics").
 //   NEES = e^T P^-1 e with the estimator's own covariance block (Bar-Shalom et al.).
 //   One run: RMSE = sqrt(mean over poses of the squared error); NEES = mean over poses;
 //     landmarks: per pose, the mean over the landmarks mapped at that pose, then over poses.

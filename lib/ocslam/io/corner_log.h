@@ -1,6 +1,6 @@
 #pragma once
 // Loader and writer of the indoor corner-feature log, version 1
-// (docs/formats.md, "Corner log (corner-log 1)"; the shared corner-log-format.md).
+// (docs/formats.md, "Corner log (corner-log 1)").
 //
 // The loader is the one place that knows the format. It builds a Recording with the unicycle
 // motion model and the range-bearing measurement model:

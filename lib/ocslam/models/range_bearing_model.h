@@ -1,6 +1,6 @@
 #pragma once
 // Range-bearing measurement: z = [|r|, atan2(r_y, r_x)], r = C(phi)^T (p_L - p_R), bearing in
-// (-pi, pi] (docs/corner-log-format.md).
+// (-pi, pi] (docs/conventions.md, "Angles and wrapping").
 
 #include "ocslam/core/measurement_model.h"
 

@@ -1,6 +1,6 @@
 #pragma once
 // The corner-log unicycle model: o = (v, w), d = [v dt, 0], dphi = w dt
-// (docs/corner-log-format.md, discrete unicycle).
+// (docs/formats.md, "Corner log (corner-log 1)", motion model).
 
 #include "ocslam/core/motion_model.h"
 
