@@ -14,8 +14,8 @@
 #include <memory>
 #include <string>
 
-#include "ocslam/registry/estimator_registry.h"
 #include "ocslam/io/victoria_park_isam.h"
+#include "ocslam/registry/estimator_registry.h"
 #include "perf_common.h"
 
 namespace {
@@ -38,7 +38,8 @@ void BM_Propagate(benchmark::State& state, const std::string& name) {
   const std::size_t steps = rec.steps.size() - 1;
   for (auto _ : state) {
     const core::Step& prev = rec.steps[k % steps];
-    est->propagate(prev.control, prev.Q, rec.steps[k % steps + 1].t - prev.t, ids);
+    est->setUpcomingLandmarkIds(ids);
+    est->propagate(prev.control, prev.Q, rec.steps[k % steps + 1].t - prev.t);
     ++k;
   }
   state.counters["n"] = est->state().dim();

@@ -9,8 +9,8 @@
 #include <cstdlib>
 #include <stdexcept>
 
-#include "ocslam/registry/estimator_registry.h"
 #include "ocslam/estimators/slam_state.h"
+#include "ocslam/registry/estimator_registry.h"
 #include "ocslam/sim/simulator.h"
 
 namespace ocslam::perf {
@@ -20,9 +20,7 @@ class NullEstimator final : public estimators::Estimator {
  public:
   NullEstimator() : Estimator({}) {}
   std::string name() const override { return "null"; }
-  void propagate(const ControlVec&, const ControlCov&, double, const std::vector<int>&) override {
-    ++step_;
-  }
+  void propagate(const ControlVec&, const ControlCov&, double) override { ++step_; }
   estimators::ObservationOutcome observe(const core::Observation&) override {
     return estimators::ObservationOutcome::kSkipped;
   }
@@ -86,7 +84,8 @@ LoopRun runLoop(const core::Recording& recording, estimators::Estimator& estimat
       next_ids.clear();
       for (const core::Observation& obs : step.observations) next_ids.push_back(obs.landmark_id);
       const core::Step& prev = recording.steps[k - 1];
-      estimator.propagate(prev.control, prev.Q, step.t - prev.t, next_ids);
+      estimator.setUpcomingLandmarkIds(next_ids);
+      estimator.propagate(prev.control, prev.Q, step.t - prev.t);
     }
     for (const core::Observation& obs : step.observations) {
       const int n = estimator.state().dim();
@@ -172,7 +171,8 @@ double timePropagations(estimators::Estimator& estimator, const core::Recording&
   for (int c = 0; c < count; ++c) {
     const core::Step& prev = recording.steps[c % steps];
     const core::Step& next = recording.steps[c % steps + 1];
-    estimator.propagate(prev.control, prev.Q, next.t - prev.t, ids);
+    estimator.setUpcomingLandmarkIds(ids);
+    estimator.propagate(prev.control, prev.Q, next.t - prev.t);
   }
   return (cpuSeconds() - t0) / count;
 }

@@ -14,10 +14,10 @@
 #include "ocslam/estimators/constant_size_ukf.h"
 #include "ocslam/estimators/delayed_initializer.h"
 #include "ocslam/estimators/ekf.h"
-#include "ocslam/registry/estimator_registry.h"
 #include "ocslam/eval/observability.h"
 #include "ocslam/models/range_bearing_model.h"
 #include "ocslam/models/unicycle_model.h"
+#include "ocslam/registry/estimator_registry.h"
 #include "ocslam/replay/evaluation.h"
 #include "ocslam/replay/monte_carlo.h"
 #include "ocslam/replay/replay_engine.h"
@@ -232,11 +232,12 @@ TEST(Table2Scenario, IsTheTableOneCircleWithABearingSensor) {
 
 class EveryEstimatorBearingOnly : public ::testing::TestWithParam<std::string> {};
 
-/// Every filter: isam-like is left out, its batch factors are range-bearing and Cartesian only.
+/// Every estimator whose descriptor says it runs with a bearing-only model (not isam-like: its
+/// batch factors are range-bearing and Cartesian only).
 std::vector<std::string> bearingOnlyEstimators() {
   std::vector<std::string> names;
-  for (const std::string& n : registry::estimatorNames())
-    if (n != "isam-like") names.push_back(n);
+  for (const registry::EstimatorDescriptor& d : registry::estimatorDescriptors())
+    if (d.supports_bearing_only) names.push_back(d.name);
   return names;
 }
 

@@ -13,10 +13,10 @@
 #include <vector>
 
 #include "ocslam/association/data_associator.h"
-#include "ocslam/registry/estimator_registry.h"
 #include "ocslam/estimators/slam_state.h"
 #include "ocslam/io/victoria_park_raw.h"
 #include "ocslam/models/range_bearing_model.h"
+#include "ocslam/registry/estimator_registry.h"
 #include "ocslam/replay/replay_engine.h"
 #include "ocslam/sim/simulator.h"
 #include "test_support.h"
@@ -262,8 +262,9 @@ TEST(DataAssociationReplay, SimulatedCircleRecoversTheCorrespondencesForEveryEst
   ASSERT_GT(clutter, 500);
   const int true_landmarks = static_cast<int>(rec.truth_landmarks.size());
 
-  for (const std::string& name : registry::estimatorNames()) {
-    if (name == "ideal-ekf") continue;  // needs the true landmark of every id
+  for (const registry::EstimatorDescriptor& d : registry::estimatorDescriptors()) {
+    if (d.needs_truth) continue;  // ideal-ekf: needs the true landmark of every id
+    const std::string& name = d.name;
     SCOPED_TRACE(name);
     auto est = registry::makeEstimator(name, {});
     DataAssociator assoc;

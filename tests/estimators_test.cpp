@@ -8,12 +8,12 @@
 #include <random>
 
 #include "ocslam/estimators/constant_size_ukf.h"
-#include "ocslam/registry/estimator_registry.h"
 #include "ocslam/estimators/full_state_ukf.h"
 #include "ocslam/estimators/unscented_transform.h"
 #include "ocslam/eval/observability.h"
 #include "ocslam/models/range_bearing_model.h"
 #include "ocslam/models/unicycle_model.h"
+#include "ocslam/registry/estimator_registry.h"
 #include "ocslam/replay/replay_engine.h"
 #include "ocslam/sim/simulator.h"
 
@@ -65,7 +65,6 @@ TEST(LemmaIV1, ConstantSizeUkfMatchesFullStateUkfOnSmallState) {
   o << 0.8, 0.2;
   ControlCov Q(2, 2);
   Q << 0.01, 0, 0, 0.004;
-  const std::vector<int> none;
 
   // Landmark 0 is initialised and updated; landmarks 1 and 2 sit behind it in the state.
   small.observe(rangeBearing(0, 3.0, 0.4, 0.3, 0.1));
@@ -75,8 +74,8 @@ TEST(LemmaIV1, ConstantSizeUkfMatchesFullStateUkfOnSmallState) {
   full.observe(rangeBearing(1, 4.0, -0.9, 0.4, 0.1));
   expectSameState(small.state(), full.state(), "initialisation of landmark 1");
   for (int k = 0; k < 4; ++k) {
-    small.propagate(o, Q, 1.0, none);
-    full.propagate(o, Q, 1.0, none);
+    small.propagate(o, Q, 1.0);
+    full.propagate(o, Q, 1.0);
     expectSameState(small.state(), full.state(), "propagation");
     small.observe(rangeBearing(0, 2.6 - 0.3 * k, 0.2 + 0.3 * k, 0.25, 0.08));
     full.observe(rangeBearing(0, 2.6 - 0.3 * k, 0.2 + 0.3 * k, 0.25, 0.08));
@@ -106,7 +105,7 @@ TEST(LemmaIV1, ConstantSizeUkfMatchesFullStateUkfOnSmallState) {
   Eigen::MatrixXd Pyy, Pyx;
   estimators::regressionMoments(X, Y, w, &y_bar, &Pyy, &Pyx);
   const Eigen::MatrixXd A = Pxx.ldlt().solve(Pyx.transpose()).transpose();
-  small.propagate(o, Q, 1.0, none);
+  small.propagate(o, Q, 1.0);
   const Eigen::Matrix3d Phi_small = small.jacobianLog().back().Phi_R;
   EXPECT_LT((A.leftCols(3) - Phi_small).cwiseAbs().maxCoeff(), 1e-9);
   EXPECT_LT(A.middleCols(3, n - 3).cwiseAbs().maxCoeff(), 1e-9);  // A_2 = 0

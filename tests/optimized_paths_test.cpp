@@ -13,10 +13,10 @@
 #include <random>
 
 #include "ocslam/estimators/constant_size_ukf.h"
-#include "ocslam/registry/estimator_registry.h"
 #include "ocslam/estimators/full_state_ukf.h"
 #include "ocslam/estimators/slam_state.h"
 #include "ocslam/io/victoria_park_isam.h"
+#include "ocslam/registry/estimator_registry.h"
 #include "ocslam/sim/simulator.h"
 #include "test_support.h"
 
@@ -206,7 +206,8 @@ class Oracle {
                         const std::vector<int>& ids) {
     const Snapshot before = snap(est_);
     const int k = est_.step();
-    est_.propagate(o, Q, dt, ids);
+    est_.setUpcomingLandmarkIds(ids);
+    est_.propagate(o, Q, dt);
     const estimators::JacobianRecord& rec = est_.jacobianLog().back();
     ASSERT_TRUE(rec.propagation);
     const int n = static_cast<int>(before.x.size());
@@ -234,7 +235,7 @@ class Oracle {
     } else {
       x_new = rec_.motion->propagate(x_R, o, dt);
       // The Ideal-EKF evaluates G at the true heading, the others at the estimate.
-      const double phi_G = est_.name() == "ideal-ekf" ? rec_.truth.at(k)(2) : x_R(2);
+      const double phi_G = est_.needsTruth() ? rec_.truth.at(k)(2) : x_R(2);
       const ControlJac G = rec_.motion->noiseJacobian(phi_G, o, dt);
       P_RR = rec.Phi_R * before.P.topLeftCorner<3, 3>() * rec.Phi_R.transpose() +
              G * Q * G.transpose();
@@ -392,10 +393,16 @@ core::Recording circleRecording() {
 
 class EveryConstantSizeEstimator : public ::testing::TestWithParam<std::string> {};
 
+/// The estimators of the shared constant-size loop (estimators::LandmarkFilter).
+std::vector<std::string> constantSizeEstimators() {
+  std::vector<std::string> names;
+  for (const registry::EstimatorDescriptor& d : registry::estimatorDescriptors())
+    if (d.constant_size) names.push_back(d.name);
+  return names;
+}
+
 INSTANTIATE_TEST_SUITE_P(OptimizedPaths, EveryConstantSizeEstimator,
-                         ::testing::Values("std-ekf", "fej-ekf", "oc-ekf", "ideal-ekf", "std-ukf",
-                                           "oc-ukf"),
-                         [](const auto& info) {
+                         ::testing::ValuesIn(constantSizeEstimators()), [](const auto& info) {
                            std::string n = info.param;
                            for (char& c : n)
                              if (c == '-') c = '_';
@@ -413,7 +420,7 @@ TEST_P(EveryConstantSizeEstimator, EveryStepMatchesTheDenseTextbookStepOnACircle
 TEST_P(EveryConstantSizeEstimator, EveryStepMatchesTheDenseTextbookStepOnVictoriaPark) {
   if (!testing::datasetAvailable("victoria_park_isam/victoria_park.txt"))
     GTEST_SKIP() << "no Victoria Park graph under " << testing::datasetsDir();
-  if (GetParam() == "ideal-ekf") GTEST_SKIP() << "the graph has no truth";
+  if (registry::findEstimator(GetParam()).needs_truth) GTEST_SKIP() << "the graph has no truth";
   io::VictoriaGraphOptions vo;
   vo.max_poses = 700;  // Cartesian measurements, 3-D odometry, several observations a step
   const core::Recording rec = io::loadVictoriaParkGraph(
@@ -582,7 +589,8 @@ void compareWholeRun(const core::Recording& rec, const std::string& name) {
       std::vector<int> ids;
       for (const auto& o : step.observations) ids.push_back(o.landmark_id);
       const core::Step& prev = rec.steps[k - 1];
-      est->propagate(prev.control, prev.Q, step.t - prev.t, ids);
+      est->setUpcomingLandmarkIds(ids);
+      est->propagate(prev.control, prev.Q, step.t - prev.t);
       ref.propagate(prev.control, prev.Q, step.t - prev.t);
     }
     for (const auto& obs : step.observations) {

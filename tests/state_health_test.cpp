@@ -8,8 +8,8 @@
 #include <Eigen/Cholesky>
 #include <limits>
 
-#include "ocslam/registry/estimator_registry.h"
 #include "ocslam/estimators/unscented_transform.h"
+#include "ocslam/registry/estimator_registry.h"
 #include "ocslam/replay/evaluation.h"
 #include "ocslam/sim/simulator.h"
 
@@ -96,7 +96,9 @@ TEST(CholeskyWithJitter, UkfsSurviveAZeroStartCovariance) {
   sc.loops = 1;
   core::Recording rec = sim::simulate(sc, 4);
   rec.start_cov.setZero();
-  for (const char* name : {"std-ukf", "oc-ukf", "full-ukf"}) {
+  for (const registry::EstimatorDescriptor& d : registry::estimatorDescriptors()) {
+    if (!d.uses_sigma_points) continue;
+    const std::string& name = d.name;
     const replay::EstimatorRun run = replay::runAndScore(rec, name, {});
     EXPECT_GT(run.result.counters.cholesky_jitters, 0) << name;
     EXPECT_EQ(run.failure_step, -1) << name << ": " << run.failure_reason;

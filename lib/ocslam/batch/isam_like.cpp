@@ -11,6 +11,7 @@
 
 #include "ocslam/batch/factors.h"
 #include "ocslam/core/angles.h"
+#include "ocslam/estimators/covariance_propagation.h"
 
 namespace ocslam::batch {
 
@@ -98,8 +99,7 @@ void IsamLike::copyNewestPoseToState() {
   state_.setRobot(core::Pose2(x[0], x[1], core::wrapAngle(x[2])));
 }
 
-void IsamLike::propagate(const ControlVec& o, const ControlCov& Q, double dt,
-                         const std::vector<int>& /*next_ids*/) {
+void IsamLike::propagate(const ControlVec& o, const ControlCov& Q, double dt) {
   Graph& g = *graph_;
   const core::Pose2 x_prev = state_.robot();
   const core::Pose2 x_new = motion_->propagate(x_prev, o, dt);
@@ -128,7 +128,7 @@ void IsamLike::propagate(const ControlVec& o, const ControlCov& Q, double dt,
   auto P = state_.cov();
   const int n = state_.dim();
   const Eigen::Matrix3d P_RR =
-      Phi * P.topLeftCorner<3, 3>() * Phi.transpose() + G * Q * G.transpose();
+      estimators::propagateRobotCovariance(Phi, P.topLeftCorner<3, 3>(), G, Q);
   if (n > 3) {
     const Eigen::MatrixXd P_RL = Phi * P.topRightCorner(3, n - 3);
     P.topRightCorner(3, n - 3) = P_RL;

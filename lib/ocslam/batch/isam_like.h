@@ -53,8 +53,7 @@ class IsamLike final : public estimators::Estimator {
 
   std::string name() const override { return "isam-like"; }
   void reset(const core::Recording& recording) override;
-  void propagate(const ControlVec& o, const ControlCov& Q, double dt,
-                 const std::vector<int>& next_ids) override;
+  void propagate(const ControlVec& o, const ControlCov& Q, double dt) override;
   estimators::ObservationOutcome observe(const core::Observation& obs) override;
 
   const IsamLikeOptions& isamOptions() const { return isam_; }
@@ -69,6 +68,7 @@ class IsamLike final : public estimators::Estimator {
   IsamLikeOptions isam_;
   IsamLikeCounters isam_counters_;
   std::unique_ptr<Graph> graph_;
+  Eigen::MatrixXd PHt_buffer_;  ///< the incremental update's reused n x 2 workspace: P H^T
 };
 
 }  // namespace ocslam::batch

@@ -72,6 +72,41 @@ MatB solveRightLower(const MatB& B, const Eigen::Matrix<double, K, K>& L) {
   return X;
 }
 
+/// f = MotionModel::propagate written out (10) into column `col` of Y: the pose x moved by the
+/// body increment `inc`, with c and sn the cosine and sine of x's heading (so that sigma points
+/// sharing a control or a heading compute them once).
+template <class Pose, class PointsY>
+void processImage(const Pose& x, const core::BodyIncrement& inc, double c, double sn, int col,
+                  PointsY* Y) {
+  (*Y)(0, col) = x(0) + c * inc.d.x() - sn * inc.d.y();
+  (*Y)(1, col) = x(1) + sn * inc.d.x() + c * inc.d.y();
+  (*Y)(2, col) = core::wrapAngle(x(2) + inc.dphi);
+}
+
+/// (31) [Phi_R G_R] = P_yx P_xx^-1 of sigma points drawn blockwise, L = blkdiag(LR, LQ) over
+/// n = 3 + n_o inputs. With X_{+-j} = x_bar +- L_j and w_i = 1 / (2 (n + kappa)),
+/// P_yx = w_i D L^T with D_j = Y_{+j} - Y_{-j}, and P_xx = L L^T / (n + kappa), so
+/// P_yx P_xx^-1 = D L^-1 / 2; L being block diagonal, Phi_R = D_R LR^-1 / 2 (G_R is unused).
+template <class PointsY>
+Eigen::Matrix3d blockwiseRobotJacobian(const PointsY& Y, int n, const Eigen::Matrix3d& LR) {
+  Eigen::Matrix3d D;
+  for (int j = 0; j < 3; ++j) D.col(j) = 0.5 * (Y.col(1 + j) - Y.col(1 + n + j));
+  return solveRightLower<3>(D, LR);
+}
+
+/// The propagation's result: x_R = y_bar (14), heading wrapped, and P_RR = P_yy (34)
+/// (= Phi P Phi^T + G Q G^T + P_ee).
+PropagationLinearization propagationResult(const Eigen::Matrix3d& Phi_R,
+                                           const Eigen::Vector3d& y_bar,
+                                           const Eigen::Matrix3d& Pyy) {
+  PropagationLinearization lin;
+  lin.Phi_R = Phi_R;
+  lin.x_R = y_bar;
+  lin.x_R(2) = core::wrapAngle(lin.x_R(2));
+  lin.P_RR = Pyy;
+  return lin;
+}
+
 }  // namespace
 
 Regression5 constrainedRegression(const Regression5& Pzx, const Eigen::Matrix<double, 5, 5>& Pxx,
@@ -123,39 +158,24 @@ PropagationLinearization ConstantSizeUkf::propagationFast(const ControlVec& o, d
   const core::BodyIncrement inc0 = motion_->increment(o, dt);
   const double c0 = std::cos(xr(2)), s0 = std::sin(xr(2));
   Eigen::Matrix<double, 3, R> Y;
-  auto f = [&](int col, const core::Pose2& x, const core::BodyIncrement& inc, double c,
-               double sn) {
-    Y(0, col) = x(0) + c * inc.d.x() - sn * inc.d.y();
-    Y(1, col) = x(1) + sn * inc.d.x() + c * inc.d.y();
-    Y(2, col) = core::wrapAngle(x(2) + inc.dphi);
-  };
-  f(0, xr, inc0, c0, s0);
+  processImage(xr, inc0, c0, s0, 0, &Y);
   for (int j = 0; j < 3; ++j)
     for (int sign = 0; sign < 2; ++sign) {
       const core::Pose2 x = sign == 0 ? core::Pose2(xr + LR.col(j)) : core::Pose2(xr - LR.col(j));
       const bool same = x(2) == xr(2);
-      f(1 + j + sign * N, x, inc0, same ? c0 : std::cos(x(2)), same ? s0 : std::sin(x(2)));
+      processImage(x, inc0, same ? c0 : std::cos(x(2)), same ? s0 : std::sin(x(2)),
+                   1 + j + sign * N, &Y);
     }
   for (int j = 0; j < NO; ++j)
     for (int sign = 0; sign < 2; ++sign) {
       const ControlVec oj = sign == 0 ? ControlVec(o + LQ.col(j)) : ControlVec(o - LQ.col(j));
-      f(4 + j + sign * N, xr, motion_->increment(oj, dt), c0, s0);
+      processImage(xr, motion_->increment(oj, dt), c0, s0, 4 + j + sign * N, &Y);
     }
   unwrapAngleRows(1u << 2, &Y);
   Eigen::Vector3d y_bar;
   Eigen::Matrix3d Pyy;
   meanAndCovariance<3>(Y, w, &y_bar, &Pyy);
-  // (31) [Phi_R G_R] = P_yx P_xx^-1. With X_{+-j} = X_0 +- L_j and w_i = 1 / (2 (n + kappa)),
-  // P_yx = w_i D L^T with D_j = Y_{+j} - Y_{-j}, and P_xx = L L^T / (n + kappa), so
-  // P_yx P_xx^-1 = D L^-1 / 2; L being block diagonal, Phi_R = D_R LR^-1 / 2 (G_R is unused).
-  Eigen::Matrix3d D;
-  for (int j = 0; j < 3; ++j) D.col(j) = 0.5 * (Y.col(1 + j) - Y.col(1 + N + j));
-  PropagationLinearization lin;
-  lin.Phi_R = solveRightLower<3>(D, LR);
-  lin.x_R = y_bar;  // (14)
-  lin.x_R(2) = core::wrapAngle(lin.x_R(2));
-  lin.P_RR = Pyy;  // (34): = Phi P Phi^T + G Q G^T + P_ee
-  return lin;
+  return propagationResult(blockwiseRobotJacobian(Y, N, LR), y_bar, Pyy);
 }
 
 template <int NO>
@@ -212,37 +232,23 @@ PropagationLinearization ConstantSizeUkf::propagationTransform(const ControlVec&
         same_control ? inc0 : motion_->increment(ControlVec(xi.tail(no)), dt);
     const bool same_heading = xi(2) == x0(2);
     const double c = same_heading ? c0 : std::cos(xi(2)), sn = same_heading ? s0 : std::sin(xi(2));
-    Y(0, i) = xi(0) + c * inc.d.x() - sn * inc.d.y();
-    Y(1, i) = xi(1) + sn * inc.d.x() + c * inc.d.y();
-    Y(2, i) = core::wrapAngle(xi(2) + inc.dphi);
+    processImage(xi, inc, c, sn, i, &Y);
   }
   unwrapAngleRows(1u << 2, &Y);
   typename T::template OutVec<3> y_bar;
   typename T::template OutCov<3> Pyy;
-  PropagationLinearization lin;
   if (blockwise) {
     regressionMoments(X, Y, w, &y_bar, &Pyy);
-    // (31) [Phi_R G_R] = P_yx P_xx^-1. With X_{+-j} = x_bar +- L_j and w_i = 1 / (2 (n + kappa)),
-    // P_yx = w_i D L^T with D_j = Y_{+j} - Y_{-j}, and P_xx = L L^T / (n + kappa), so
-    // P_yx P_xx^-1 = D L^-1 / 2; L being block diagonal, Phi_R = D_R LR^-1 / 2 (G_R is unused).
-    Eigen::Matrix3d D;
-    for (int j = 0; j < 3; ++j) D.col(j) = 0.5 * (Y.col(1 + j) - Y.col(1 + n + j));
-    lin.Phi_R = solveRightLower<3>(D, LR);
-  } else {
-    typename T::template OutCross<3> Pyx;
-    regressionMoments(X, Y, w, &y_bar, &Pyy, &Pyx);
-    const typename T::template OutCross<3> A = regressionMatrix(Pyx, Pxx);  // (31)
-    lin.Phi_R = A.template leftCols<3>();
+    return propagationResult(blockwiseRobotJacobian(Y, n, LR), y_bar, Pyy);
   }
-  lin.x_R = y_bar;  // (14)
-  lin.x_R(2) = core::wrapAngle(lin.x_R(2));
-  lin.P_RR = Pyy;  // (34): = Phi P Phi^T + G Q G^T + P_ee
-  return lin;
+  typename T::template OutCross<3> Pyx;
+  regressionMoments(X, Y, w, &y_bar, &Pyy, &Pyx);
+  const typename T::template OutCross<3> A = regressionMatrix(Pyx, Pxx);  // (31)
+  return propagationResult(A.template leftCols<3>(), y_bar, Pyy);
 }
 
 PropagationLinearization ConstantSizeUkf::linearizePropagation(const ControlVec& o,
-                                                               const ControlCov& Q, double dt,
-                                                               const std::vector<int>&) {
+                                                               const ControlCov& Q, double dt) {
   switch (o.size()) {
     case 2:
       return propagationTransform<2>(o, Q, dt);

@@ -37,8 +37,8 @@ class ConstantSizeUkf final : public LandmarkFilter {
   const Eigen::Matrix<double, 2, 3>& landmarkNullspace(int slot) const { return N_L_[slot]; }
 
  protected:
-  PropagationLinearization linearizePropagation(const ControlVec& o, const ControlCov& Q, double dt,
-                                                const std::vector<int>& next_ids) override;
+  PropagationLinearization linearizePropagation(const ControlVec& o, const ControlCov& Q,
+                                                double dt) override;
   UpdateLinearization linearizeUpdate(int slot, const core::Observation& obs) override;
   InitializationLinearization linearizeInitialization(const core::Observation& obs) override;
   void afterPropagation(const PropagationLinearization& lin) override;

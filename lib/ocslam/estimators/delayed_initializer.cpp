@@ -5,6 +5,7 @@
 #include <stdexcept>
 
 #include "ocslam/core/angles.h"
+#include "ocslam/estimators/covariance_propagation.h"
 
 namespace ocslam::estimators {
 
@@ -58,7 +59,7 @@ void DelayedInitializer::propagate(const core::MotionModel& motion, const Contro
     const core::Pose2 next = motion.propagate(a.T, o, dt);
     const Eigen::Matrix3d Phi = core::MotionModel::robotJacobian(a.T.head<2>(), next.head<2>());
     const ControlJac G = motion.noiseJacobian(a.T(2), o, dt);
-    const Eigen::Matrix3d S = Phi * a.S * Phi.transpose() + G * Q * G.transpose();
+    const Eigen::Matrix3d S = propagateRobotCovariance(Phi, a.S, G, Q);
     a.S = 0.5 * (S + S.transpose());
     a.T = next;
     ++a.age;

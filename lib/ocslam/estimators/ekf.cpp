@@ -4,6 +4,8 @@
 #include <algorithm>
 #include <stdexcept>
 
+#include "ocslam/estimators/covariance_propagation.h"
+
 namespace ocslam::estimators {
 
 Ekf::Ekf(LinearizationPoint policy, EstimatorOptions options)
@@ -33,17 +35,23 @@ void Ekf::reset(const core::Recording& recording) {
   seen_slots_.reserve(state_.ids().capacity());
   seen_stamp_.assign(state_.ids().capacity(), 0);
   stamp_ = 0;
+  upcoming_ids_.clear();
+}
+
+void Ekf::setUpcomingLandmarkIds(const std::vector<int>& ids) {
+  if (readsUpcomingLandmarkIds()) upcoming_ids_.assign(ids.begin(), ids.end());
 }
 
 const core::Pose2& Ekf::truePose(int k) const {
-  if (!truth_poses_ || k < 0 || k >= static_cast<int>(truth_poses_->size()))
+  const std::vector<core::Pose2>* truth = truthPoses();
+  if (!truth || k < 0 || k >= static_cast<int>(truth->size()))
     throw std::invalid_argument("ideal-ekf: no true pose for step " + std::to_string(k));
-  return (*truth_poses_)[k];
+  return (*truth)[k];
 }
 
 const Eigen::Vector2d& Ekf::trueLandmark(int id) const {
-  const auto it = truth_landmarks_->find(id);
-  if (it == truth_landmarks_->end())
+  const auto it = truthLandmarks()->find(id);
+  if (it == truthLandmarks()->end())
     throw std::invalid_argument("ideal-ekf: no true position for landmark " + std::to_string(id));
   return it->second;
 }
@@ -72,7 +80,7 @@ Eigen::Vector2d Ekf::constrainedRobotPoint(const std::vector<int>& next_ids) {
 }
 
 PropagationLinearization Ekf::linearizePropagation(const ControlVec& o, const ControlCov& Q,
-                                                   double dt, const std::vector<int>& next_ids) {
+                                                   double dt) {
   const core::Pose2 x = state_.robot();
   PropagationLinearization lin;
   lin.x_R = motion_->propagate(x, o, dt);  // (10) the mean uses the estimate
@@ -92,7 +100,8 @@ PropagationLinearization Ekf::linearizePropagation(const ControlVec& o, const Co
       p_end_ = lin.x_R.head<2>();
       break;
     case LinearizationPoint::kObservabilityConstrained:
-      p_start_ = constrainedRobotPoint(next_ids);
+      p_start_ = constrainedRobotPoint(upcoming_ids_);
+      upcoming_ids_.clear();  // they were this propagation's only
       p_end_ = lin.x_R.head<2>();
       break;
   }
@@ -101,9 +110,9 @@ PropagationLinearization Ekf::linearizePropagation(const ControlVec& o, const Co
   const Eigen::Matrix3d P_RR = state_.robotCov();
   if (G.cols() == 3) {  // 3-D odometry: fixed-size products
     const Eigen::Matrix3d G3 = G, Q3 = Q;
-    lin.P_RR = lin.Phi_R * P_RR * lin.Phi_R.transpose() + G3 * Q3 * G3.transpose();
+    lin.P_RR = propagateRobotCovariance(lin.Phi_R, P_RR, G3, Q3);
   } else {
-    lin.P_RR = lin.Phi_R * P_RR * lin.Phi_R.transpose() + G * Q * G.transpose();
+    lin.P_RR = propagateRobotCovariance(lin.Phi_R, P_RR, G, Q);
   }
   return lin;
 }

@@ -28,6 +28,12 @@ class Ekf final : public LandmarkFilter {
   std::string name() const override;
   bool needsTruth() const override { return policy_ == LinearizationPoint::kIdeal; }
   void reset(const core::Recording& recording) override;
+  /// The OC-EKF's propagation reads the next pose's landmark ids (its point p*_R); the
+  /// other policies do not.
+  bool readsUpcomingLandmarkIds() const override {
+    return policy_ == LinearizationPoint::kObservabilityConstrained;
+  }
+  void setUpcomingLandmarkIds(const std::vector<int>& ids) override;
 
   LinearizationPoint policy() const { return policy_; }
   /// The robot's entry of the nullspace (FEJ/OC): n_R = p_{R,k|k-1} + D_{k-1}.
@@ -36,8 +42,8 @@ class Ekf final : public LandmarkFilter {
   const Eigen::Vector2d& landmarkNullspacePoint(int slot) const { return n_L_[slot]; }
 
  protected:
-  PropagationLinearization linearizePropagation(const ControlVec& o, const ControlCov& Q, double dt,
-                                                const std::vector<int>& next_ids) override;
+  PropagationLinearization linearizePropagation(const ControlVec& o, const ControlCov& Q,
+                                                double dt) override;
   UpdateLinearization linearizeUpdate(int slot, const core::Observation& obs) override;
   InitializationLinearization linearizeInitialization(const core::Observation& obs) override;
   void afterPropagation(const PropagationLinearization& lin) override;
@@ -64,6 +70,7 @@ class Ekf final : public LandmarkFilter {
   std::vector<int> seen_slots_;
   std::vector<unsigned> seen_stamp_;  ///< per slot: stamp_ if already in this step's O
   unsigned stamp_ = 0;
+  std::vector<int> upcoming_ids_;  ///< the OC-EKF's O for the next propagation (then cleared)
 };
 
 }  // namespace ocslam::estimators

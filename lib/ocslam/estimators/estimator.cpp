@@ -106,8 +106,8 @@ void Estimator::reset(const core::Recording& recording) {
   jacobian_log_.clear();
   delayed_ = DelayedInitializer(options_.delayed_init);
   delayed_.reset(reserve);
-  const int cap = 3 + 2 * std::max(reserve, 8);
-  PHt_buffer_.resize(cap, kMaxMeasurementDim);
+  reserved_landmarks_ = std::max(reserve, 8);
+  const int cap = 3 + 2 * reserved_landmarks_;
   W_buffer_.resize((cap + 7) / 8 * 8 + 8, kMaxMeasurementDim);
 }
 
@@ -175,12 +175,14 @@ bool Estimator::kalmanUpdate(const Eigen::Ref<const Eigen::MatrixXd>& PHt, const
   return true;
 }
 
-void LandmarkFilter::reset(const core::Recording& recording) { Estimator::reset(recording); }
+void LandmarkFilter::reset(const core::Recording& recording) {
+  Estimator::reset(recording);
+  PHt_buffer_.resize(3 + 2 * reservedLandmarks(), kMaxMeasurementDim);
+}
 
-void LandmarkFilter::propagate(const ControlVec& o, const ControlCov& Q, double dt,
-                               const std::vector<int>& next_ids) {
+void LandmarkFilter::propagate(const ControlVec& o, const ControlCov& Q, double dt) {
   advanceDelayedInitialization(o, Q, dt);
-  const PropagationLinearization lin = linearizePropagation(o, Q, dt, next_ids);
+  const PropagationLinearization lin = linearizePropagation(o, Q, dt);
   const int n = state_.dim();
   auto P = state_.cov();
   if (n > 3) {
@@ -202,12 +204,12 @@ void LandmarkFilter::propagate(const ControlVec& o, const ControlCov& Q, double 
   state_.setRobot(lin.x_R);
   ++step_;
   ++counters_.propagations;
-  if (options_.log_jacobians) {
+  if (options().log_jacobians) {
     JacobianRecord rec;
     rec.propagation = true;
     rec.step = step_ - 1;
     rec.Phi_R = lin.Phi_R;
-    jacobian_log_.push_back(rec);
+    logJacobian(rec);
   }
   afterPropagation(lin);
 }
@@ -224,14 +226,14 @@ ObservationOutcome LandmarkFilter::observe(const core::Observation& obs) {
     // (49)-(50) P_Lx = A_x P_Rx, formed in place.
     const int new_slot = state_.addLandmarkFromRobot(obs.landmark_id, lin.p_L, lin.A_x, lin.P_LL);
     ++counters_.initializations;
-    if (options_.log_jacobians) {
+    if (options().log_jacobians) {
       JacobianRecord rec;
       rec.step = step_;
       rec.slot = new_slot;
       rec.initialization = true;
       rec.H_R = lin.H_R;
       rec.H_L = lin.H_L;
-      jacobian_log_.push_back(rec);
+      logJacobian(rec);
     }
     afterInitialization(new_slot, lin);
     return ObservationOutcome::kInitialized;
@@ -260,13 +262,13 @@ ObservationOutcome LandmarkFilter::observe(const core::Observation& obs) {
   }
   if (!kalmanUpdate(PHt, lin.S, nu)) return ObservationOutcome::kRejected;
   ++counters_.updates;
-  if (options_.log_jacobians) {
+  if (options().log_jacobians) {
     JacobianRecord rec;
     rec.step = step_;
     rec.slot = slot;
     rec.H_R = lin.H_R;
     rec.H_L = lin.H_L;
-    jacobian_log_.push_back(rec);
+    logJacobian(rec);
   }
   return ObservationOutcome::kUpdated;
 }

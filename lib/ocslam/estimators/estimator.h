@@ -70,10 +70,17 @@ class Estimator {
 
   /// Starts over from the recording's START prior (and its models and truth).
   virtual void reset(const core::Recording& recording);
-  /// Propagates from pose k to k+1 with control o (covariance Q) held for dt. `next_ids` are
-  /// the landmark ids observed at pose k+1 (the OC-EKF needs them, others ignore them).
-  virtual void propagate(const ControlVec& o, const ControlCov& Q, double dt,
-                         const std::vector<int>& next_ids) = 0;
+  /// True if the propagation reads the ids of the landmarks observed at the pose it propagates
+  /// to (the OC-EKF's constrained linearisation point, docs/estimators.md). A driver of such an
+  /// estimator hands them over by setUpcomingLandmarkIds() before each propagate(); for the
+  /// others it need not compute them.
+  virtual bool readsUpcomingLandmarkIds() const { return false; }
+  /// The landmark ids observed at pose k+1, for the next propagate() (from k to k+1) only: the
+  /// propagation consumes them, and one that was not preceded by a call sees no ids. A no-op
+  /// unless readsUpcomingLandmarkIds().
+  virtual void setUpcomingLandmarkIds(const std::vector<int>& /*ids*/) {}
+  /// Propagates from pose k to k+1 with control o (covariance Q) held for dt.
+  virtual void propagate(const ControlVec& o, const ControlCov& Q, double dt) = 0;
   /// Initialises (first sight) or updates with one observation at the current pose.
   virtual ObservationOutcome observe(const core::Observation& obs) = 0;
 
@@ -102,21 +109,33 @@ class Estimator {
   const core::Observation* initializingObservation(const core::Observation& obs);
   /// Advances the delayed initialiser's dead reckoning; every propagate() calls it.
   void advanceDelayedInitialization(const ControlVec& o, const ControlCov& Q, double dt);
+  /// Appends `record` to the Jacobian log; callers form it only if options().log_jacobians.
+  void logJacobian(const JacobianRecord& record) { jacobian_log_.push_back(record); }
+  /// The recording's true poses (nullptr without TRUTH lines) and landmarks, as of reset().
+  const std::vector<core::Pose2>* truthPoses() const { return truth_poses_; }
+  const std::map<int, Eigen::Vector2d>* truthLandmarks() const { return truth_landmarks_; }
+  /// The landmark capacity reset() reserved (EstimatorOptions::reserve_landmarks, or the
+  /// recording's distinct ids), at least 8: what workspaces are first sized for.
+  int reservedLandmarks() const { return reserved_landmarks_; }
 
-  EstimatorOptions options_;
+  // What every estimator drives its own way (IsamLike, in batch/, among them): the state, the
+  // recording's models, the pose index and the counters. The rest is private to Estimator.
   SlamState state_;
   core::MotionModelPtr motion_;
   core::MeasurementModelPtr measurement_;
+  int step_ = 0;
+  EstimatorCounters counters_;
+
+ private:
+  EstimatorOptions options_;
   core::MeasurementModelPtr init_model_;
   DelayedInitializer delayed_;
   core::Observation synthetic_;  ///< the delayed initialiser's last synthetic observation
   const std::vector<core::Pose2>* truth_poses_ = nullptr;
   const std::map<int, Eigen::Vector2d>* truth_landmarks_ = nullptr;
-  int step_ = 0;
-  EstimatorCounters counters_;
+  int reserved_landmarks_ = 8;
   std::vector<JacobianRecord> jacobian_log_;
-  Eigen::MatrixXd PHt_buffer_;  ///< reused n x m workspace: P H^T
-  Eigen::MatrixXd W_buffer_;    ///< reused n x m workspace: P H^T L^-T
+  Eigen::MatrixXd W_buffer_;  ///< kalmanUpdate's reused n x m workspace: P H^T L^-T
 };
 
 /// Linearisation of one propagation: the new robot mean and covariance and the robot Jacobian
@@ -150,19 +169,20 @@ class LandmarkFilter : public Estimator {
  public:
   using Estimator::Estimator;
   void reset(const core::Recording& recording) override;
-  void propagate(const ControlVec& o, const ControlCov& Q, double dt,
-                 const std::vector<int>& next_ids) final;
+  void propagate(const ControlVec& o, const ControlCov& Q, double dt) final;
   ObservationOutcome observe(const core::Observation& obs) final;
 
  protected:
   virtual PropagationLinearization linearizePropagation(const ControlVec& o, const ControlCov& Q,
-                                                        double dt,
-                                                        const std::vector<int>& next_ids) = 0;
+                                                        double dt) = 0;
   virtual UpdateLinearization linearizeUpdate(int slot, const core::Observation& obs) = 0;
   virtual InitializationLinearization linearizeInitialization(const core::Observation& obs) = 0;
   /// Hooks after the shared step (nullspace bookkeeping of the OC variants).
   virtual void afterPropagation(const PropagationLinearization&) {}
   virtual void afterInitialization(int /*slot*/, const InitializationLinearization&) {}
+
+ private:
+  Eigen::MatrixXd PHt_buffer_;  ///< the update's reused n x m workspace: P H^T (40)
 };
 
 }  // namespace ocslam::estimators

@@ -39,8 +39,7 @@ void FullStateUkf::moments(Workspace& ws, const UnscentedWeights& w, bool cross)
   }
 }
 
-void FullStateUkf::propagate(const ControlVec& o, const ControlCov& Q, double dt,
-                             const std::vector<int>&) {
+void FullStateUkf::propagate(const ControlVec& o, const ControlCov& Q, double dt) {
   advanceDelayedInitialization(o, Q, dt);
   const int n = state_.dim(), no = static_cast<int>(o.size()), N = n + no;
   const UnscentedWeights w = unscentedWeights(N);

@@ -21,8 +21,7 @@ class FullStateUkf final : public Estimator {
  public:
   explicit FullStateUkf(EstimatorOptions options = {}) : Estimator(options) {}
   std::string name() const override { return "full-ukf"; }
-  void propagate(const ControlVec& o, const ControlCov& Q, double dt,
-                 const std::vector<int>& next_ids) override;
+  void propagate(const ControlVec& o, const ControlCov& Q, double dt) override;
   ObservationOutcome observe(const core::Observation& obs) override;
 
  private:

@@ -2,7 +2,7 @@
 
 #include <time.h>
 
-#include "ocslam/estimators/ekf.h"
+#include "ocslam/estimators/covariance_propagation.h"
 
 namespace ocslam::replay {
 namespace {
@@ -17,14 +17,8 @@ association::RobotPrediction predictRobot(const estimators::SlamState& s,
   robot.x = motion.propagate(x, prev.control, dt);
   robot.Phi = core::MotionModel::robotJacobian(x.head<2>(), robot.x.head<2>());
   const ControlJac G = motion.noiseJacobian(x(2), prev.control, dt);
-  robot.P_RR = robot.Phi * s.robotCov() * robot.Phi.transpose() + G * prev.Q * G.transpose();
+  robot.P_RR = estimators::propagateRobotCovariance(robot.Phi, s.robotCov(), G, prev.Q);
   return robot;
-}
-
-/// Only the OC-EKF's propagation reads next_ids (its constrained linearisation point).
-bool readsNextIds(const estimators::Estimator& estimator) {
-  const auto* ekf = dynamic_cast<const estimators::Ekf*>(&estimator);
-  return ekf && ekf->policy() == estimators::LinearizationPoint::kObservabilityConstrained;
 }
 
 }  // namespace
@@ -50,7 +44,9 @@ ReplayResult replay(const core::Recording& recording, estimators::Estimator& est
   result.trajectory.reserve(recording.steps.size());
   std::vector<int> next_ids;
   std::vector<core::Observation> frame;
-  const bool predict_next_ids = associator && options.predict_next_ids && readsNextIds(estimator);
+  // Only an estimator that reads them (the OC-EKF) is handed the next pose's ids.
+  const bool looks_ahead = estimator.readsUpcomingLandmarkIds();
+  const bool predict_next_ids = associator && options.predict_next_ids && looks_ahead;
   double cpu = 0.0, association_cpu = 0.0;
 
   double t0 = threadCpuSeconds();
@@ -65,12 +61,15 @@ ReplayResult replay(const core::Recording& recording, estimators::Estimator& est
   for (std::size_t k = 0; k < recording.steps.size(); ++k) {
     const core::Step& step = recording.steps[k];
     if (!associator) {
-      next_ids.clear();
-      for (const core::Observation& obs : step.observations) next_ids.push_back(obs.landmark_id);
+      if (looks_ahead) {
+        next_ids.clear();
+        for (const core::Observation& obs : step.observations) next_ids.push_back(obs.landmark_id);
+      }
       t0 = threadCpuSeconds();
       if (k > 0) {
         const core::Step& prev = recording.steps[k - 1];
-        estimator.propagate(prev.control, prev.Q, step.t - prev.t, next_ids);
+        if (looks_ahead) estimator.setUpcomingLandmarkIds(next_ids);
+        estimator.propagate(prev.control, prev.Q, step.t - prev.t);
       }
       for (const core::Observation& obs : step.observations) estimator.observe(obs);
       cpu += threadCpuSeconds() - t0;
@@ -88,7 +87,8 @@ ReplayResult replay(const core::Recording& recording, estimators::Estimator& est
                                  frame, &next_ids);
           association_cpu += threadCpuSeconds() - ta;
         }
-        estimator.propagate(prev.control, prev.Q, dt, next_ids);
+        if (looks_ahead) estimator.setUpcomingLandmarkIds(next_ids);
+        estimator.propagate(prev.control, prev.Q, dt);
       }
       const double ta = threadCpuSeconds();
       associator->associate(estimator.state(), *recording.measurement, frame);

@@ -8,9 +8,11 @@
 // accepted ones observed: first those of landmarks already in the state, then the new ones.
 // The association is part of the estimator's work, so its CPU time counts in cpu_time_s (and is
 // also reported alone). The OC-EKF's propagation needs the ids of the next pose's landmarks
-// before the association runs; for it (the only estimator that reads them) they are guessed by
+// (Estimator::readsUpcomingLandmarkIds, handed over by setUpcomingLandmarkIds before each
+// propagation) before the association runs; for such an estimator they are guessed by
 // DataAssociator::predictIds against an EKF-style prediction of the robot
 // (ReplayOptions::predict_next_ids); the other estimators get no ids and skip that pass.
+// Without an associator they are the recording's ids of the next step.
 // Without an associator, observations with landmark_id < 0 are skipped by the estimators.
 
 #include <Eigen/Core>
