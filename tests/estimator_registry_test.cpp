@@ -142,10 +142,11 @@ TEST(EstimatorRegistry, AllIsTheInAllRowsTheRecordingSupports) {
         EXPECT_EQ(registry::parseEstimatorList("all," + d.name + ",all", has_truth), list);
       }
   }
-  for (const EstimatorDescriptor& d : registry::estimatorDescriptors())
-    if (d.needs_truth)
-      EXPECT_EQ(thrownMessage([&] { registry::parseEstimatorList(d.name, false); }),
-                d.name + " needs a recording with TRUTH lines");
+  for (const EstimatorDescriptor& d : registry::estimatorDescriptors()) {
+    if (!d.needs_truth) continue;
+    EXPECT_EQ(thrownMessage([&] { registry::parseEstimatorList(d.name, false); }),
+              d.name + " needs a recording with TRUTH lines");
+  }
 }
 
 TEST(EstimatorRegistry, ListsSplitOnCommasAndSpacesButRefuseEmptyItems) {
