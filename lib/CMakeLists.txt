@@ -61,7 +61,11 @@ ocslam_layer(batch DEPS core models io estimators PRIVATE_LIBS Ceres::ceres)
 ocslam_layer(registry DEPS estimators batch)
 ocslam_layer(replay DEPS core models io sim estimators association eval batch registry
              PUBLIC_LIBS Threads::Threads nlohmann_json::nlohmann_json)
-ocslam_layer(app DEPS io eval replay PUBLIC_LIBS Boost::program_options)
+# Every file ocslam writes, and the readers of its own result files (docs/outputs.md).
+ocslam_layer(output DEPS io eval replay PUBLIC_LIBS nlohmann_json::nlohmann_json)
+target_compile_definitions(ocslam_output PRIVATE OCSLAM_VERSION="${PROJECT_VERSION}")
+ocslam_layer(app DEPS io eval batch replay output PUBLIC_LIBS Boost::program_options
+             PRIVATE_LIBS spdlog::spdlog)
 
 # The umbrella target: every layer and the whole include root.
 add_library(ocslam INTERFACE)

@@ -86,7 +86,7 @@ TEST(MonteCarloApp, SameSeedSameJsonWhateverTheThreadCount) {
   const std::string base = appPath("ocslam-montecarlo") +
                            " -q --scenario table1 --loops 1 --runs 3 --seed 5 "
                            "--filters std-ekf,oc-ukf --json ";
-  auto a = run(base + (dir / "a.json") + " --threads 1 --csv-dir " + (dir / "curves"));
+  auto a = run(base + (dir / "a.json") + " --threads 1 -o " + (dir / "curves"));
   auto b = run(base + (dir / "b.json") + " --threads 2");
   ASSERT_EQ(a.status, 0) << a.output;
   ASSERT_EQ(b.status, 0) << b.output;
@@ -111,7 +111,7 @@ TEST(ObservabilityApp, ReportsTheNullspaceOfEachEstimator) {
   TempDir dir;
   const std::string in = smallRecording(dir);
   const auto r = run(appPath("ocslam-observability") + " --input " + in +
-                     " --filters ideal-ekf,std-ekf,oc-ukf,std-ukf --csv " + (dir / "obs.csv"));
+                     " --filters ideal-ekf,std-ekf,oc-ukf,std-ukf --out " + (dir / "obs.csv"));
   ASSERT_EQ(r.status, 0) << r.output;
   const std::string csv = testing::readFile(dir / "obs.csv");
   // step,estimator,nullspace_dim,...: the last step of each estimator.
@@ -126,7 +126,7 @@ TEST(ObservabilityApp, StepsJsonAndTheAngleToTheTrueNullspace) {
   const std::string in = smallRecording(dir);
   const auto r = run(appPath("ocslam-observability") + " --input " + in +
                      " --filters ideal-ekf,std-ekf,oc-ekf,isam-like --steps 20,120 --json " +
-                     (dir / "obs.json") + " --csv " + (dir / "obs.csv"));
+                     (dir / "obs.json") + " --out " + (dir / "obs.csv"));
   ASSERT_EQ(r.status, 0) << r.output;
   EXPECT_NE(r.output.find("isam-like logs no Jacobians"), std::string::npos) << r.output;
   const auto j = nlohmann::json::parse(testing::readFile(dir / "obs.json"));

@@ -13,14 +13,14 @@
 
 #include "ocslam/app/plot.h"
 #include "ocslam/core/angles.h"
+#include "ocslam/core/input_error.h"
 #include "ocslam/eval/exact_sum.h"
-#include "ocslam/eval/result_table.h"
 #include "ocslam/eval/truth_metrics.h"
 #include "ocslam/io/corner_log.h"
-#include "ocslam/core/input_error.h"
-#include "ocslam/io/trajectory_writer.h"
+#include "ocslam/output/monte_carlo_partial.h"
+#include "ocslam/output/result_table.h"
+#include "ocslam/output/trajectory_files.h"
 #include "ocslam/replay/monte_carlo.h"
-#include "ocslam/replay/monte_carlo_partial.h"
 #include "ocslam/sim/simulator.h"
 #include "test_support.h"
 
@@ -165,7 +165,7 @@ TEST(ShardedMonteCarlo, MergedPartialsPrintExactlyTheUnshardedStudy) {
                            " --scenario table1 --loops 1 --runs 7 --seed 11 "
                            "--filters std-ekf,oc-ekf,oc-ukf --threads 1";
   const auto whole =
-      run(base + " --json " + (dir / "whole.json") + " --csv-dir " + (dir / "whole"));
+      run(base + " --json " + (dir / "whole.json") + " --out-dir " + (dir / "whole"));
   ASSERT_EQ(whole.status, 0) << whole.output;
   std::string partials;
   for (int k = 1; k <= 3; ++k) {
@@ -175,7 +175,7 @@ TEST(ShardedMonteCarlo, MergedPartialsPrintExactlyTheUnshardedStudy) {
     partials = p + " " + partials;  // merge order does not matter
   }
   const auto merged = run(appPath("ocslam-table") + " --merge " + partials + " --json " +
-                          (dir / "merged.json") + " --csv-dir " + (dir / "merged"));
+                          (dir / "merged.json") + " --out-dir " + (dir / "merged"));
   ASSERT_EQ(merged.status, 0) << merged.output;
 
   const auto jw = nlohmann::json::parse(testing::readFile(dir / "whole.json"));
@@ -238,14 +238,14 @@ TEST(ShardedMonteCarlo, MergedPartialsPrintExactlyTheUnshardedStudy) {
 TEST(TumTrajectory, YawQuaternionRoundTrips) {
   for (int i = -400; i <= 400; ++i) {
     const double phi = i * core::kPi / 400.0 * 1.5;  // beyond +-pi too
-    const Eigen::Vector2d q = io::yawQuaternion(phi);
+    const Eigen::Vector2d q = output::yawQuaternion(phi);
     EXPECT_NEAR(q.norm(), 1.0, 1e-15);
     EXPECT_GE(q(1), 0.0);
-    EXPECT_NEAR(core::wrapAngle(io::quaternionYaw(q(0), q(1)) - phi), 0.0, 1e-14) << phi;
-    EXPECT_NEAR(core::wrapAngle(io::quaternionYaw(-q(0), -q(1)) - phi), 0.0, 1e-14);  // -q
+    EXPECT_NEAR(core::wrapAngle(output::quaternionYaw(q(0), q(1)) - phi), 0.0, 1e-14) << phi;
+    EXPECT_NEAR(core::wrapAngle(output::quaternionYaw(-q(0), -q(1)) - phi), 0.0, 1e-14);  // -q
   }
   // A quarter turn: (qz, qw) = (sin 45, cos 45).
-  EXPECT_NEAR(io::yawQuaternion(core::kPi / 2)(0), std::sqrt(0.5), 2e-16);
+  EXPECT_NEAR(output::yawQuaternion(core::kPi / 2)(0), std::sqrt(0.5), 2e-16);
 }
 
 TEST(TumTrajectory, ReplayWritesTumAndPose2dThatReadBack) {
@@ -257,8 +257,8 @@ TEST(TumTrajectory, ReplayWritesTumAndPose2dThatReadBack) {
   const auto r = run(appPath("ocslam-replay") + " -q --input " + in +
                      " --filters oc-ekf --out-dir " + (dir / "csv") + " --tum " + (dir / "tum"));
   ASSERT_EQ(r.status, 0) << r.output;
-  const auto tum = io::readTum(dir / "tum/oc-ekf.tum");
-  const auto ref = io::readTum(dir / "tum/reference.tum");
+  const auto tum = output::readTum(dir / "tum/oc-ekf.tum");
+  const auto ref = output::readTum(dir / "tum/reference.tum");
   ASSERT_EQ(tum.size(), 252u);
   ASSERT_EQ(ref.size(), 252u);
   // Against the CSV of the same run: same times, positions and (through the quaternion) yaws.
@@ -313,16 +313,16 @@ TEST(ResultTable, MeanAndSampleStdOverRunsPerDatasetAndEstimator) {
       {"c.json", replayResult("/data/vp/victoria_park.txt", 4.0, 0.9)},
       {"d.json", replayResult("/data/intel/", 3.0, 0.25)},
   };
-  const eval::ResultTable t = eval::aggregateResults(results);
+  const output::ResultTable t = output::aggregateResults(results);
   ASSERT_EQ(t.rows.size(), 4u);
   EXPECT_EQ(t.rows[0].dataset, "victoria_park.txt");
   EXPECT_EQ(t.rows[0].estimator, "std-ekf");
   EXPECT_EQ(t.rows[0].runs, 3);
-  const eval::MetricStats& s = t.rows[0].metrics[0];  // position RMSE of 1, 2, 4
+  const output::MetricStats& s = t.rows[0].metrics[0];  // position RMSE of 1, 2, 4
   EXPECT_EQ(s.n, 3);
   EXPECT_DOUBLE_EQ(s.mean, 7.0 / 3);
   EXPECT_NEAR(s.std, std::sqrt((16.0 / 9 + 1.0 / 9 + 25.0 / 9) / 2), 1e-15);
-  const eval::MetricStats& u = t.rows[1].metrics[0];  // oc-ukf: b unscored (null) is left out
+  const output::MetricStats& u = t.rows[1].metrics[0];  // oc-ukf: b unscored (null) is left out
   EXPECT_EQ(t.rows[1].runs, 3);
   EXPECT_EQ(u.n, 2);
   EXPECT_DOUBLE_EQ(u.mean, 0.7);
@@ -330,27 +330,28 @@ TEST(ResultTable, MeanAndSampleStdOverRunsPerDatasetAndEstimator) {
   EXPECT_EQ(t.rows[2].dataset, "intel");  // a folder input: its name
   EXPECT_EQ(t.rows[2].metrics[0].n, 1);
 
-  const std::string md = eval::formatMarkdown(t);
+  const std::string md = output::formatMarkdown(t);
   EXPECT_NE(md.find("| victoria_park.txt | map | std-ekf | 3 | 2.3333 ± 1.5275 |"),
             std::string::npos)
       << md;
   EXPECT_NE(md.find("| intel | map | std-ekf | 1 | 3.0000 |"), std::string::npos) << md;
-  const std::string csv = eval::formatCsv(t);
+  const std::string csv = output::formatCsv(t);
   EXPECT_EQ(
       csv.substr(0, csv.find('\n')),
       "dataset,reference,estimator,runs,robot_position_rmse_m_mean,robot_position_rmse_m_std,"
       "robot_heading_rmse_rad_mean,robot_heading_rmse_rad_std,robot_pose_nees_mean,"
       "robot_pose_nees_std,landmark_position_rmse_m_mean,landmark_position_rmse_m_std,"
       "landmark_position_nees_mean,landmark_position_nees_std,cpu_time_s_mean,cpu_time_s_std");
-  const std::string tex = eval::formatLatex(t);
+  const std::string tex = output::formatLatex(t);
   EXPECT_NE(tex.find("victoria\\_park.txt & map & std-ekf & 3 & $2.3333 \\pm 1.5275$"),
             std::string::npos)
       << tex;
-  const nlohmann::json j = eval::toJson(t);
+  const nlohmann::json j = output::toJson(t);
   EXPECT_EQ(j["rows"][1]["robot_position_rmse_m"]["n"], 2);
   EXPECT_TRUE(j["rows"][2]["robot_position_rmse_m"]["std"].is_null());
 
-  EXPECT_THROW(eval::aggregateResults({{"x.json", nlohmann::json{{"foo", 1}}}}), core::InputError);
+  EXPECT_THROW(output::aggregateResults({{"x.json", nlohmann::json{{"foo", 1}}}}),
+               core::InputError);
 }
 
 TEST(ResultTable, AppReadsReplayAndMonteCarloResultsAndReportsBadFiles) {
@@ -362,13 +363,13 @@ TEST(ResultTable, AppReadsReplayAndMonteCarloResultsAndReportsBadFiles) {
           " -q --loops 1 --runs 2 --filters std-ekf --threads 1 --json " + (dir / "mc.json"));
   ASSERT_EQ(mc.status, 0) << mc.output;
   auto r = run(appPath("ocslam-table") + " " + (dir / "a.json") + " " + (dir / "b.json") + " " +
-               (dir / "mc.json") + " --format csv --out " + (dir / "t.csv"));
+               (dir / "mc.json") + " --table-format csv --out " + (dir / "t.csv"));
   ASSERT_EQ(r.status, 0) << r.output;
   const std::string csv = testing::readFile(dir / "t.csv");
   EXPECT_NE(csv.find("vp.txt,map,std-ekf,2,2,1.4142135623730951,"), std::string::npos) << csv;
   EXPECT_NE(csv.find("table1,truth,std-ekf,1,"), std::string::npos) << csv;
-  for (const char* f : {"markdown", "latex", "json"}) {
-    r = run(appPath("ocslam-table") + " " + (dir / "a.json") + " --format " + f);
+  for (const char* f : {"md", "latex", "json"}) {
+    r = run(appPath("ocslam-table") + " " + (dir / "a.json") + " --table-format " + f);
     EXPECT_EQ(r.status, 0) << f << r.output;
   }
   testing::writeFile(dir / "bad.json", "{\n  \"input\": \"x\",\n  \"filters\": [1,\n}\n");
@@ -377,7 +378,7 @@ TEST(ResultTable, AppReadsReplayAndMonteCarloResultsAndReportsBadFiles) {
   EXPECT_EQ(r.status, 2);
   EXPECT_NE(r.output.find(dir / "bad.json:4:"), std::string::npos) << r.output;
   EXPECT_FALSE(std::filesystem::exists(dir / "t2.csv"));
-  r = run(appPath("ocslam-table") + " " + (dir / "a.json") + " --format xml");
+  r = run(appPath("ocslam-table") + " " + (dir / "a.json") + " --table-format xml");
   EXPECT_EQ(r.status, 2);
   r = run(appPath("ocslam-table") + " " + (dir / "a.json") + " --out " + (dir / "a.json"));
   EXPECT_NE(r.status, 0);  // never overwrites an input

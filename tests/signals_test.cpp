@@ -148,7 +148,7 @@ void expectInterruptedMonteCarloLeavesNothing(int sig, const char* said) {
   // as soon as the study has started.
   Child child({appPath("ocslam-montecarlo"), "--scenario", "table1", "--runs", "1000", "--seed",
                "3", "--threads", "2", "--filters", "std-ekf,oc-ekf", "--json", dir / "mc.json",
-               "--csv-dir", dir / "curves"});
+               "--out-dir", dir / "curves"});
   ASSERT_GT(child.pid(), 0);
   ASSERT_TRUE(child.waitForOutput("runs, seed", 30)) << child.out() << child.err();
   std::this_thread::sleep_for(std::chrono::milliseconds(300));
@@ -286,7 +286,7 @@ TEST(Determinism, MonteCarloCurvesAreByteIdenticalForAnySeedRepeatAndThreadCount
     const auto r = run(appPath("ocslam-montecarlo") +
                        " -q --scenario table1 --loops 1 --runs 4 --seed 9 "
                        "--filters std-ekf,oc-ukf --threads " +
-                       threads + " --json " + json + " --csv-dir " + csv);
+                       threads + " --json " + json + " --out-dir " + csv);
     ASSERT_EQ(r.status, 0) << r.output;
     auto j = nlohmann::json::parse(readFile(json));
     eraseTimings(j);

@@ -6,8 +6,8 @@
 #include <cstring>
 #include <iostream>
 
-#include "ocslam/io/atomic_file.h"
 #include "ocslam/core/input_error.h"
+#include "ocslam/io/atomic_file.h"
 
 namespace ocslam::app {
 namespace {

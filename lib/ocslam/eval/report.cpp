@@ -85,32 +85,4 @@ std::string formatTable(const std::string& title, const std::vector<EstimatorRep
   return out.str();
 }
 
-nlohmann::json toJson(const EstimatorReport& r) {
-  nlohmann::json j;
-  j["name"] = r.name;
-  auto num = [&](bool ok, double v) { return ok ? nlohmann::json(v) : nlohmann::json(nullptr); };
-  const bool lm = r.scored && r.errors.has_landmarks;
-  j["robot_position_rmse_m"] = num(r.scored, r.errors.robot_position_rmse_m);
-  const bool pose = r.scored && r.errors.has_heading;
-  j["robot_heading_rmse_rad"] = num(pose, r.errors.robot_heading_rmse_rad);
-  j["robot_pose_nees"] = num(pose, r.errors.robot_pose_nees);
-  j["scored_poses"] = r.scored ? nlohmann::json(r.errors.scored_steps) : nlohmann::json(nullptr);
-  j["landmark_position_rmse_m"] = num(lm, r.errors.landmark_position_rmse_m);
-  j["landmark_position_nees"] = num(lm, r.errors.landmark_position_nees);
-  j["cpu_time_s"] = r.cpu_time_s;
-  j["final_pose"] = {r.final_pose(0), r.final_pose(1), r.final_pose(2)};
-  j["outliers_rejected"] = r.outliers_rejected;
-  j["cholesky_jitters"] = r.cholesky_jitters;
-  if (r.associated)
-    j["association"] = {{"matched", r.associated_matched},
-                        {"ambiguous_dropped", r.associated_ambiguous},
-                        {"clutter_dropped", r.associated_clutter}};
-  j["failure"] = r.failure_step >= 0
-                     ? nlohmann::json{{"step", r.failure_step}, {"reason", r.failure_reason}}
-                     : nlohmann::json(nullptr);
-  j["landmarks_mapped"] =
-      r.landmarks_mapped >= 0 ? nlohmann::json(r.landmarks_mapped) : nlohmann::json(nullptr);
-  return j;
-}
-
 }  // namespace ocslam::eval

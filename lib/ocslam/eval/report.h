@@ -1,8 +1,7 @@
 #pragma once
 // Reports like the paper's Tables I-IV: one column per estimator, one row per metric, total
-// CPU time last; and the same figures as JSON (the schema is in docs/outputs.md).
+// CPU time last. The same figures as JSON: output/replay_files.h (schema in docs/outputs.md).
 
-#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
@@ -32,8 +31,5 @@ struct EstimatorReport {
 
 /// The human table. `title` is printed above it.
 std::string formatTable(const std::string& title, const std::vector<EstimatorReport>& rows);
-
-/// {"name":..., "robot_position_rmse_m":..., ...} for one estimator (null where not scored).
-nlohmann::json toJson(const EstimatorReport& r);
 
 }  // namespace ocslam::eval

@@ -1,13 +1,10 @@
 #include "ocslam/replay/evaluation.h"
 
 #include <algorithm>
-#include <cstdio>
 #include <optional>
 
-#include "ocslam/registry/estimator_registry.h"
 #include "ocslam/estimators/state_health.h"
-#include "ocslam/io/atomic_file.h"
-#include "ocslam/io/trajectory_writer.h"
+#include "ocslam/registry/estimator_registry.h"
 
 namespace ocslam::replay {
 
@@ -71,81 +68,6 @@ bool needsAssociation(const core::Recording& recording) {
     for (const core::Observation& o : s.observations)
       if (o.landmark_id < 0) return true;
   return false;
-}
-
-void writeTrajectoryCsv(const std::string& path, const EstimatorRun& run,
-                        const eval::Reference* reference) {
-  io::AtomicFile f(path);
-  std::ostream& out = f.stream();
-  const bool scored = reference && !run.errors.position_sq.empty();
-  out << "step,t,x,y,phi,P_xx,P_xy,P_xphi,P_yy,P_yphi,P_phiphi";
-  if (scored) out << ",ref_x,ref_y,ref_phi,position_sq_error,heading_sq_error,pose_nees";
-  out << "\n";
-  char buf[512];
-  for (std::size_t k = 0; k < run.result.trajectory.size(); ++k) {
-    const StepEstimate& s = run.result.trajectory[k];
-    std::snprintf(buf, sizeof buf,
-                  "%zu,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g", k, s.t, s.x(0),
-                  s.x(1), s.x(2), s.P(0, 0), s.P(0, 1), s.P(0, 2), s.P(1, 1), s.P(1, 2), s.P(2, 2));
-    out << buf;
-    if (scored && reference->validAt(k)) {
-      const core::Pose2& xt = reference->poses[k];
-      std::snprintf(buf, sizeof buf, ",%.17g,%.17g,%.17g,%.17g,%.17g,%.17g", xt(0), xt(1), xt(2),
-                    run.errors.position_sq[k], run.errors.heading_sq[k], run.errors.pose_nees[k]);
-      out << buf;
-    } else if (scored) {
-      out << ",,,,,,";
-    }
-    out << "\n";
-  }
-  f.commit();
-}
-
-void writeLandmarksCsv(const std::string& path, const EstimatorRun& run) {
-  io::AtomicFile f(path);
-  f.stream() << "id,x,y,P_xx,P_xy,P_yy\n";
-  char buf[256];
-  for (const auto& [id, m] : run.result.final_map) {
-    std::snprintf(buf, sizeof buf, "%d,%.17g,%.17g,%.17g,%.17g,%.17g\n", id, m.p(0), m.p(1),
-                  m.P(0, 0), m.P(0, 1), m.P(1, 1));
-    f.stream() << buf;
-  }
-  f.commit();
-}
-
-void writeReferenceLandmarksCsv(const std::string& path, const eval::Reference& reference) {
-  io::AtomicFile f(path);
-  f.stream() << "id,x,y,scored\n";
-  char buf[256];
-  for (const auto& [id, p] : reference.landmarks) {
-    const bool scored =
-        reference.scored_landmarks.empty() ||
-        std::find(reference.scored_landmarks.begin(), reference.scored_landmarks.end(), id) !=
-            reference.scored_landmarks.end();
-    std::snprintf(buf, sizeof buf, "%d,%.17g,%.17g,%d\n", id, p(0), p(1), scored ? 1 : 0);
-    f.stream() << buf;
-  }
-  f.commit();
-}
-
-void writeTrajectoryTum(const std::string& dir, const EstimatorRun& run) {
-  std::vector<io::TimedPose2> poses;
-  poses.reserve(run.result.trajectory.size());
-  for (const StepEstimate& s : run.result.trajectory) poses.push_back({s.t, s.x, s.P});
-  io::writeTum(dir + "/" + run.report.name + ".tum", poses);
-  io::writePose2d(dir + "/" + run.report.name + ".pose2d", poses);
-}
-
-bool writeReferenceTum(const std::string& dir, const core::Recording& recording,
-                       const eval::Reference& reference) {
-  if (!reference.has_heading) return false;
-  std::vector<io::TimedPose2> poses;
-  for (std::size_t k = 0; k < reference.poses.size() && k < recording.steps.size(); ++k)
-    if (reference.validAt(k))
-      poses.push_back({recording.steps[k].t, reference.poses[k], Eigen::Matrix3d::Zero()});
-  io::writeTum(dir + "/reference.tum", poses);
-  io::writePose2d(dir + "/reference.pose2d", poses);
-  return true;
 }
 
 }  // namespace ocslam::replay

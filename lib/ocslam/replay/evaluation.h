@@ -1,6 +1,6 @@
 #pragma once
 // Runs an estimator over a recording and scores it against the recording's truth: the piece
-// ocslam-replay and ocslam-montecarlo share.
+// ocslam-replay and ocslam-montecarlo share. (Its files are written by output/replay_files.h.)
 
 #include <string>
 #include <vector>
@@ -36,25 +36,5 @@ EstimatorRun runAndScore(const core::Recording& recording, const std::string& na
 
 /// True if any observation of the recording has no landmark id.
 bool needsAssociation(const core::Recording& recording);
-
-/// Writes the per-step robot estimates (t, x, y, phi, the 6 entries of the upper triangle of
-/// the 3x3 covariance, and the reference pose, errors and NEES when scored; empty fields at
-/// steps without a reference) as CSV, atomically.
-void writeTrajectoryCsv(const std::string& path, const EstimatorRun& run,
-                        const eval::Reference* reference);
-
-/// The estimator's final map as CSV: id,x,y,P_xx,P_xy,P_yy (docs/outputs.md).
-void writeLandmarksCsv(const std::string& path, const EstimatorRun& run);
-/// The reference's landmarks as CSV: id,x,y,scored (1 if the metrics score it).
-void writeReferenceLandmarksCsv(const std::string& path, const eval::Reference& reference);
-
-/// `dir`/<estimator>.tum (TUM: t x y 0 0 0 qz qw) and `dir`/<estimator>.pose2d (t x y phi and
-/// the 3x3 covariance), one line per step (io/trajectory_writer.h).
-void writeTrajectoryTum(const std::string& dir, const EstimatorRun& run);
-/// `dir`/reference.tum and reference.pose2d (zero covariance) at the steps with a reference
-/// pose; only for references with headings (truth, MAP): GPS has none, so nothing is written.
-/// Returns whether it wrote them.
-bool writeReferenceTum(const std::string& dir, const core::Recording& recording,
-                       const eval::Reference& reference);
 
 }  // namespace ocslam::replay

@@ -13,7 +13,7 @@
 #include <string>
 #include <vector>
 
-namespace ocslam::eval {
+namespace ocslam::output {
 
 struct TableMetric {
   const char* key;    ///< the JSON field
@@ -47,4 +47,4 @@ std::string formatCsv(const ResultTable& table);
 std::string formatLatex(const ResultTable& table);
 nlohmann::json toJson(const ResultTable& table);
 
-}  // namespace ocslam::eval
+}  // namespace ocslam::output

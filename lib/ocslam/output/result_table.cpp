@@ -1,23 +1,26 @@
-#include "ocslam/eval/result_table.h"
+#include "ocslam/output/result_table.h"
 
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <sstream>
 
-#include "ocslam/eval/exact_sum.h"
 #include "ocslam/core/input_error.h"
+#include "ocslam/eval/exact_sum.h"
+#include "ocslam/output/json_keys.h"
 
-namespace ocslam::eval {
+namespace ocslam::output {
+
+using eval::ExactSum;
 
 const std::vector<TableMetric>& tableMetrics() {
   static const std::vector<TableMetric> m = {
-      {"robot_position_rmse_m", "Position RMSE (m)"},
-      {"robot_heading_rmse_rad", "Heading RMSE (rad)"},
-      {"robot_pose_nees", "Pose NEES"},
-      {"landmark_position_rmse_m", "Landmark RMSE (m)"},
-      {"landmark_position_nees", "Landmark NEES"},
-      {"cpu_time_s", "CPU time (s)"},
+      {keys::kPositionRmse, "Position RMSE (m)"},
+      {keys::kHeadingRmse, "Heading RMSE (rad)"},
+      {keys::kPoseNees, "Pose NEES"},
+      {keys::kLandmarkRmse, "Landmark RMSE (m)"},
+      {keys::kLandmarkNees, "Landmark NEES"},
+      {keys::kCpuTime, "CPU time (s)"},
   };
   return m;
 }
@@ -25,8 +28,8 @@ const std::vector<TableMetric>& tableMetrics() {
 namespace {
 
 std::string datasetLabel(const nlohmann::json& j) {
-  if (j.contains("scenario") && j["scenario"].is_string()) return j["scenario"];
-  std::string input = j["input"];
+  if (j.contains(keys::kScenario) && j[keys::kScenario].is_string()) return j[keys::kScenario];
+  std::string input = j[keys::kInput];
   while (input.size() > 1 && input.back() == '/') input.pop_back();
   const std::string name = std::filesystem::path(input).filename().string();
   return name.empty() ? input : name;
@@ -42,23 +45,24 @@ ResultTable aggregateResults(const std::vector<std::pair<std::string, nlohmann::
   ResultTable t;
   std::vector<Acc> accs;
   for (const auto& [path, j] : results) {
-    if (j.is_object() && j.contains("format") && j["format"] == "ocslam-montecarlo-partial")
+    if (j.is_object() && j.contains(keys::kFormat) && j[keys::kFormat] == keys::kPartialFormat)
       throw core::InputError(path, 0,
-                           "expected a result, not a partial (merge partials with --merge)");
-    if (!j.is_object() || !j.contains("filters") || !j["filters"].is_array() ||
-        !((j.contains("input") && j["input"].is_string()) ||
-          (j.contains("scenario") && j["scenario"].is_string())))
-      throw core::InputError(path, 0,
-                           "expected an ocslam result (JSON of ocslam-replay or ocslam-montecarlo "
-                           "with \"input\" or \"scenario\" and \"filters\")");
+                             "expected a result, not a partial (merge partials with --merge)");
+    if (!j.is_object() || !j.contains(keys::kFilters) || !j[keys::kFilters].is_array() ||
+        !((j.contains(keys::kInput) && j[keys::kInput].is_string()) ||
+          (j.contains(keys::kScenario) && j[keys::kScenario].is_string())))
+      throw core::InputError(
+          path, 0,
+          "expected an ocslam result (JSON of ocslam-replay or ocslam-montecarlo "
+          "with \"input\" or \"scenario\" and \"filters\")");
     const std::string dataset = datasetLabel(j);
-    const std::string reference = j.contains("reference") && j["reference"].is_string()
-                                      ? j["reference"].get<std::string>()
+    const std::string reference = j.contains(keys::kReference) && j[keys::kReference].is_string()
+                                      ? j[keys::kReference].get<std::string>()
                                       : "none";
-    for (const auto& f : j["filters"]) {
-      if (!f.is_object() || !f.contains("name") || !f["name"].is_string())
+    for (const auto& f : j[keys::kFilters]) {
+      if (!f.is_object() || !f.contains(keys::kName) || !f[keys::kName].is_string())
         throw core::InputError(path, 0, "expected every filter to have a \"name\"");
-      const std::string name = f["name"];
+      const std::string name = f[keys::kName];
       std::size_t r = 0;
       while (r < t.rows.size() &&
              !(t.rows[r].dataset == dataset && t.rows[r].reference == reference &&
@@ -74,7 +78,7 @@ ResultTable aggregateResults(const std::vector<std::pair<std::string, nlohmann::
         if (it == f.end() || it->is_null()) continue;
         if (!it->is_number())
           throw core::InputError(path, 0,
-                               name + ": expected \"" + metrics[m].key + "\" to be a number");
+                                 name + ": expected \"" + metrics[m].key + "\" to be a number");
         accs[r].values[m].push_back(it->get<double>());
       }
     }
@@ -218,4 +222,4 @@ nlohmann::json toJson(const ResultTable& t) {
   return j;
 }
 
-}  // namespace ocslam::eval
+}  // namespace ocslam::output

@@ -12,21 +12,22 @@
 
 #include "ocslam/replay/monte_carlo.h"
 
-namespace ocslam::replay {
-
-inline constexpr const char* kPartialFormat = "ocslam-montecarlo-partial";
-inline constexpr int kPartialVersion = 1;
+namespace ocslam::output {
 
 /// The partial-result JSON of `result` (the runs [result.first_run, + result.runs)).
 /// `study` identifies the whole study (scenario, total runs, seeds, estimators, options:
 /// partials merge only when their studies are equal); `title` is the table's title.
 nlohmann::json partialJson(const nlohmann::json& study, const std::string& title,
-                           const Shard& shard, const MonteCarloResult& result, int threads);
+                           const replay::Shard& shard, const replay::MonteCarloResult& result,
+                           int threads);
+
+/// Writes a partial result (compact JSON and a newline), atomically.
+void writePartial(const std::string& path, const nlohmann::json& partial);
 
 struct MergedStudy {
   nlohmann::json study;
   std::string title;
-  MonteCarloResult result;
+  replay::MonteCarloResult result;
   int partials = 0;
   int threads = 0;  ///< the most any partial used
 };
@@ -36,4 +37,4 @@ struct MergedStudy {
 /// of the study that no partial covers.
 MergedStudy mergePartials(const std::vector<std::string>& paths);
 
-}  // namespace ocslam::replay
+}  // namespace ocslam::output

@@ -1,36 +1,46 @@
-#include "ocslam/replay/monte_carlo_partial.h"
+#include "ocslam/output/monte_carlo_partial.h"
 
 #include <algorithm>
 #include <stdexcept>
 
 #include "ocslam/core/input_error.h"
+#include "ocslam/io/atomic_file.h"
 #include "ocslam/io/json_file.h"
+#include "ocslam/output/json_keys.h"
 
-namespace ocslam::replay {
+namespace ocslam::output {
+
+using replay::MonteCarloEstimatorResult;
+using replay::MonteCarloResult;
+using replay::Shard;
 
 nlohmann::json partialJson(const nlohmann::json& study, const std::string& title,
                            const Shard& shard, const MonteCarloResult& result, int threads) {
   nlohmann::json j;
-  j["format"] = kPartialFormat;
-  j["version"] = kPartialVersion;
-  j["study"] = study;
-  j["title"] = title;
-  j["shard"] = {{"index", shard.index},
-                {"count", shard.count},
-                {"first_run", result.first_run},
-                {"runs", result.runs}};
-  j["step_times"] = result.step_times;
-  j["wall_time_s"] = result.wall_time_s;
-  j["threads"] = threads;
-  j["filters"] = nlohmann::json::array();
+  j[keys::kFormat] = keys::kPartialFormat;
+  j[keys::kVersion] = keys::kPartialVersion;
+  j[keys::kStudy] = study;
+  j[keys::kTitle] = title;
+  j[keys::kShard] = {{keys::kShardIndex, shard.index},
+                     {keys::kShardCount, shard.count},
+                     {keys::kFirstRun, result.first_run},
+                     {keys::kRuns, result.runs}};
+  j[keys::kStepTimes] = result.step_times;
+  j[keys::kWallTime] = result.wall_time_s;
+  j[keys::kThreads] = threads;
+  j[keys::kFilters] = nlohmann::json::array();
   for (const auto& e : result.estimators)
-    j["filters"].push_back({{"name", e.name},
-                            {"cpu_time_s", e.cpu_time_s},
-                            {"outliers_rejected", e.outliers_rejected},
-                            {"cholesky_jitters", e.cholesky_jitters},
-                            {"failed_runs", e.failed_runs},
-                            {"accumulator", e.accumulator.toJson()}});
+    j[keys::kFilters].push_back({{keys::kName, e.name},
+                                 {keys::kCpuTime, e.cpu_time_s},
+                                 {keys::kOutliersRejected, e.outliers_rejected},
+                                 {keys::kCholeskyJitters, e.cholesky_jitters},
+                                 {keys::kFailedRuns, e.failed_runs},
+                                 {keys::kAccumulator, e.accumulator.toJson()}});
   return j;
+}
+
+void writePartial(const std::string& path, const nlohmann::json& partial) {
+  io::writeFileAtomically(path, partial.dump() + "\n");
 }
 
 namespace {
@@ -57,48 +67,49 @@ T field(const nlohmann::json& j, const char* key, const std::string& path,
 }
 
 Partial loadPartialFields(const std::string& path, const nlohmann::json& j) {
-  if (!j.is_object() || !j.contains("format") || j["format"] != kPartialFormat)
+  if (!j.is_object() || !j.contains(keys::kFormat) || j[keys::kFormat] != keys::kPartialFormat)
     throw core::InputError(path, 0,
-                         std::string("expected a partial result (\"format\": \"") + kPartialFormat +
-                             "\", written by ocslam-montecarlo --partial)");
-  if (field<int>(j, "version", path, "an integer") != kPartialVersion)
-    throw core::InputError(path, 0, "expected version " + std::to_string(kPartialVersion));
+                           std::string("expected a partial result (\"format\": \"") +
+                               keys::kPartialFormat +
+                               "\", written by ocslam-montecarlo --partial)");
+  if (field<int>(j, keys::kVersion, path, "an integer") != keys::kPartialVersion)
+    throw core::InputError(path, 0, "expected version " + std::to_string(keys::kPartialVersion));
   Partial p;
   p.path = path;
-  p.study = j.contains("study") && j["study"].is_object()
-                ? j["study"]
+  p.study = j.contains(keys::kStudy) && j[keys::kStudy].is_object()
+                ? j[keys::kStudy]
                 : throw core::InputError(path, 0, "expected a \"study\" object");
-  if (!p.study.contains("runs") || !p.study["runs"].is_number_integer() ||
-      p.study["runs"].get<int>() < 1)
+  if (!p.study.contains(keys::kRuns) || !p.study[keys::kRuns].is_number_integer() ||
+      p.study[keys::kRuns].get<int>() < 1)
     throw core::InputError(path, 0, "expected study.runs (the study's run count)");
-  p.title = field<std::string>(j, "title", path, "a string");
-  const nlohmann::json shard = field<nlohmann::json>(j, "shard", path, "an object");
-  p.result.first_run = field<int>(shard, "first_run", path, "a run index");
-  p.result.runs = field<int>(shard, "runs", path, "a run count");
+  p.title = field<std::string>(j, keys::kTitle, path, "a string");
+  const nlohmann::json shard = field<nlohmann::json>(j, keys::kShard, path, "an object");
+  p.result.first_run = field<int>(shard, keys::kFirstRun, path, "a run index");
+  p.result.runs = field<int>(shard, keys::kRuns, path, "a run count");
   if (p.result.first_run < 0 || p.result.runs < 0)
     throw core::InputError(path, 0, "expected a non-negative first_run and runs");
-  p.result.step_times = field<std::vector<double>>(j, "step_times", path, "an array of times");
-  p.result.wall_time_s = field<double>(j, "wall_time_s", path, "a number");
-  p.threads = field<int>(j, "threads", path, "an integer");
-  const nlohmann::json filters = field<nlohmann::json>(j, "filters", path, "an array");
+  p.result.step_times = field<std::vector<double>>(j, keys::kStepTimes, path, "an array of times");
+  p.result.wall_time_s = field<double>(j, keys::kWallTime, path, "a number");
+  p.threads = field<int>(j, keys::kThreads, path, "an integer");
+  const nlohmann::json filters = field<nlohmann::json>(j, keys::kFilters, path, "an array");
   if (!filters.is_array()) throw core::InputError(path, 0, "expected \"filters\" to be an array");
   for (const auto& f : filters) {
     MonteCarloEstimatorResult e;
-    e.name = field<std::string>(f, "name", path, "a string");
-    e.cpu_time_s = field<double>(f, "cpu_time_s", path, "a number");
-    e.outliers_rejected = field<long long>(f, "outliers_rejected", path, "an integer");
-    e.cholesky_jitters = field<long long>(f, "cholesky_jitters", path, "an integer");
-    e.failed_runs = field<int>(f, "failed_runs", path, "an integer");
+    e.name = field<std::string>(f, keys::kName, path, "a string");
+    e.cpu_time_s = field<double>(f, keys::kCpuTime, path, "a number");
+    e.outliers_rejected = field<long long>(f, keys::kOutliersRejected, path, "an integer");
+    e.cholesky_jitters = field<long long>(f, keys::kCholeskyJitters, path, "an integer");
+    e.failed_runs = field<int>(f, keys::kFailedRuns, path, "an integer");
     try {
       e.accumulator = eval::MonteCarloAccumulator::fromJson(
-          field<nlohmann::json>(f, "accumulator", path, "an object"));
+          field<nlohmann::json>(f, keys::kAccumulator, path, "an object"));
     } catch (const std::invalid_argument& ex) {
       throw core::InputError(path, 0, e.name + ": " + ex.what());
     }
     if (e.accumulator.runs() + e.failed_runs != p.result.runs)
       throw core::InputError(path, 0,
-                           e.name + ": expected scored + failed runs = the shard's " +
-                               std::to_string(p.result.runs) + " runs");
+                             e.name + ": expected scored + failed runs = the shard's " +
+                                 std::to_string(p.result.runs) + " runs");
     p.result.estimators.push_back(std::move(e));
   }
   return p;
@@ -127,7 +138,7 @@ MergedStudy mergePartials(const std::vector<std::string>& paths) {
   m.study = first.study;
   m.title = first.title;
   m.partials = static_cast<int>(parts.size());
-  const int total = m.study["runs"].get<int>();  // checked by loadPartial
+  const int total = m.study[keys::kRuns].get<int>();  // checked by loadPartial
 
   MonteCarloResult& r = m.result;
   r.runs = total;
@@ -136,16 +147,16 @@ MergedStudy mergePartials(const std::vector<std::string>& paths) {
   for (const Partial& p : parts) {
     if (p.study != m.study || p.title != m.title)
       throw core::InputError(p.path, 0,
-                           "expected a partial of the same study as " + first.path + " (study " +
-                               first.study.dump() + ")");
+                             "expected a partial of the same study as " + first.path + " (study " +
+                                 first.study.dump() + ")");
     if (p.result.first_run != next)
       throw core::InputError(p.path, 0,
-                           p.result.first_run < next
-                               ? "expected runs disjoint from the other partials' (run " +
-                                     std::to_string(p.result.first_run) + " is covered twice)"
-                               : "expected the runs " + std::to_string(next) + ".." +
-                                     std::to_string(p.result.first_run - 1) +
-                                     " in some partial (missing)");
+                             p.result.first_run < next
+                                 ? "expected runs disjoint from the other partials' (run " +
+                                       std::to_string(p.result.first_run) + " is covered twice)"
+                                 : "expected the runs " + std::to_string(next) + ".." +
+                                       std::to_string(p.result.first_run - 1) +
+                                       " in some partial (missing)");
     next += p.result.runs;
     if (p.result.estimators.size() != r.estimators.size())
       throw core::InputError(p.path, 0, "expected the same estimators as " + first.path);
@@ -171,10 +182,10 @@ MergedStudy mergePartials(const std::vector<std::string>& paths) {
   }
   if (next != total)
     throw core::InputError(parts.back().path, 0,
-                         "expected partials covering all " + std::to_string(total) +
-                             " runs of the study (runs " + std::to_string(next) + ".." +
-                             std::to_string(total - 1) + " are missing)");
+                           "expected partials covering all " + std::to_string(total) +
+                               " runs of the study (runs " + std::to_string(next) + ".." +
+                               std::to_string(total - 1) + " are missing)");
   return m;
 }
 
-}  // namespace ocslam::replay
+}  // namespace ocslam::output

@@ -1,0 +1,73 @@
+#include "ocslam/app/replay_command.h"
+
+#include <spdlog/spdlog.h>
+
+#include <filesystem>
+#include <iostream>
+
+#include "ocslam/app/app_main.h"
+#include "ocslam/app/plot.h"
+#include "ocslam/io/atomic_file.h"
+#include "ocslam/output/replay_files.h"
+#include "ocslam/registry/estimator_registry.h"
+#include "ocslam/replay/evaluation.h"
+
+namespace ocslam::app {
+
+int runReplay(ReplayCommand c) {
+  if (c.estimator.health_interval < 0) throw UsageError("--health-interval must be >= 0");
+  if (!c.reference.map_path.empty()) io::registerInputPath(c.reference.map_path);
+  if (!c.reference.gps_path.empty() && c.reference.gps_path != "dataset")
+    io::registerInputPath(c.reference.gps_path);
+  const io::DatasetFormat fmt = inputFormat(c.input);
+  const io::Dataset data = loadInput(c.input, fmt);
+  const core::Recording& rec = data.recording;
+  const std::optional<eval::Reference> reference = replay::selectReference(data, c.reference);
+  const eval::Reference* ref = reference ? &*reference : nullptr;
+
+  const auto names = registry::parseEstimatorList(c.filters, rec.hasTruth());
+  if (!c.plot_dir.empty()) {
+    std::filesystem::create_directories(c.plot_dir);
+    if (c.out_dir.empty()) c.out_dir = c.plot_dir;
+  }
+  if (!c.out_dir.empty()) std::filesystem::create_directories(c.out_dir);
+  if (!c.tum_dir.empty()) std::filesystem::create_directories(c.tum_dir);
+  spdlog::info("{} ({}): {} poses, {} landmarks, {} measurements; reference: {}", c.input.path,
+               io::datasetFormatName(fmt), rec.steps.size(), rec.landmarkCount(),
+               rec.measurementCount(), ref ? ref->kind : "none");
+  if (ref)
+    spdlog::info("{} of {} poses have a reference pose", ref->validCount(), rec.steps.size());
+
+  std::vector<eval::EstimatorReport> reports;
+  std::vector<replay::EstimatorRun> runs;
+  for (const std::string& name : names) {
+    spdlog::info("running {} ...", name);
+    runs.push_back(replay::runAndScore(rec, name, c.estimator, ref));
+    reports.push_back(runs.back().report);
+  }
+  std::string title = "Replay of " + c.input.path;
+  if (ref) title += " (scored against " + ref->kind + ")";
+  std::cout << eval::formatTable(title, reports);
+
+  if (!c.json_path.empty())
+    output::writeJson(c.json_path,
+                      output::replayJson(c.input.path, io::datasetFormatName(fmt), rec, ref, runs));
+  if (!c.out_dir.empty()) output::writeReplayCsvs(c.out_dir, runs, ref);
+  if (!c.tum_dir.empty()) {
+    for (const auto& run : runs) output::writeTrajectoryTum(c.tum_dir, run);
+    if (ref && !output::writeReferenceTum(c.tum_dir, rec, *ref))
+      spdlog::info("--tum: the {} reference has no headings, so no reference.tum", ref->kind);
+  }
+  if (c.plot_dir.empty()) return kExitOk;
+  std::string plot_title = "Replay of " + std::filesystem::path(c.input.path).filename().string();
+  if (ref) plot_title += " vs " + ref->kind;
+  std::vector<std::string> args = {"replay",   "--csv",       c.out_dir,
+                                   "--out",    c.plot_dir,    "--title",
+                                   plot_title, "--reference", ref ? ref->kind : "none"};
+  if (fmt == io::DatasetFormat::kVictoriaIsam)  // its t is the step index (docs/formats.md)
+    args.insert(args.end(), {"--time-label", "pose index (the graph has no times)"});
+  for (const auto& run : runs) args.push_back(run.report.name);
+  return runPlotScript(toolsDir(), args);
+}
+
+}  // namespace ocslam::app

@@ -1,0 +1,52 @@
+#include "ocslam/replay/reference_selection.h"
+
+#include <stdexcept>
+
+#include "ocslam/batch/map_reference.h"
+#include "ocslam/core/input_error.h"
+#include "ocslam/io/position_fixes.h"
+
+namespace ocslam::replay {
+namespace {
+
+eval::Reference mapReference(const core::Recording& rec, const ReferenceRequest& request) {
+  const batch::MapReference ref = batch::loadMapReference(request.map_path);
+  if (ref.poses.size() < rec.steps.size())
+    throw core::InputError(request.map_path, 0,
+                           "expected " + std::to_string(rec.steps.size()) +
+                               " POSE records (one per step of the input), found " +
+                               std::to_string(ref.poses.size()));
+  const std::string& landmarks = request.landmarks;
+  if (landmarks != "known" && landmarks != "all" && landmarks != "auto")
+    throw std::invalid_argument("--landmarks must be known, all or auto");
+  const bool known_only = landmarks == "known" || (landmarks == "auto" && !rec.known.empty());
+  std::vector<int> ids;
+  if (known_only)
+    for (const auto& [id, k] : rec.known) ids.push_back(id);
+  if (known_only && ids.empty()) throw std::invalid_argument("--landmarks known: no KNOWN lines");
+  std::vector<core::Pose2> poses;
+  for (const batch::ReferencePose& p : ref.poses) poses.push_back(p.x);
+  if (poses.size() > rec.steps.size()) poses.resize(rec.steps.size());  // --max-poses
+  std::map<int, Eigen::Vector2d> lms;
+  for (const auto& [id, l] : ref.landmarks) lms[id] = l.p;
+  return eval::trajectoryReference(rec, poses, lms, ids);
+}
+
+}  // namespace
+
+std::optional<eval::Reference> selectReference(const io::Dataset& data,
+                                               const ReferenceRequest& request) {
+  const core::Recording& rec = data.recording;
+  if (!request.map_path.empty()) return mapReference(rec, request);
+  const bool dataset_gps = data.format == io::DatasetFormat::kVictoriaRaw && !data.gps.empty();
+  if (!request.gps_path.empty() || dataset_gps) {
+    const bool own = request.gps_path.empty() || request.gps_path == "dataset";
+    const auto fixes = own ? data.gps : io::loadPositionFixes(request.gps_path);
+    if (fixes.empty()) throw std::invalid_argument("--gps dataset: this dataset has no GPS");
+    return eval::gpsReference(rec, fixes, request.gps_max_dt, request.gps_max_gap);
+  }
+  if (rec.hasTruth()) return eval::truthReference(rec);
+  return std::nullopt;
+}
+
+}  // namespace ocslam::replay
