@@ -11,6 +11,7 @@
 
 #include "ocslam/app/input.h"
 #include "ocslam/batch/map_reference.h"
+#include "ocslam/core/input_error.h"
 #include "ocslam/io/corner_log.h"
 #include "ocslam/output/version.h"
 #include "ocslam/replay/reference_selection.h"

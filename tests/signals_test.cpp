@@ -87,6 +87,15 @@ class Child {
     return true;
   }
 
+  /// Waits until stderr (the logs) contains `text` (false after `seconds` or at EOF).
+  bool waitForLog(const std::string& text, double seconds) {
+    const auto end = clock::now() + std::chrono::duration<double>(seconds);
+    while (err_text_.find(text) == std::string::npos) {
+      if (clock::now() > end || !pump(50)) return err_text_.find(text) != std::string::npos;
+    }
+    return true;
+  }
+
   /// Waits for the exit (SIGKILL after `seconds`); returns the wait status, -1 if it was killed.
   int wait(double seconds) {
     const auto end = clock::now() + std::chrono::duration<double>(seconds);
@@ -150,7 +159,7 @@ void expectInterruptedMonteCarloLeavesNothing(int sig, const char* said) {
                "3", "--threads", "2", "--filters", "std-ekf,oc-ekf", "--json", dir / "mc.json",
                "--out-dir", dir / "curves"});
   ASSERT_GT(child.pid(), 0);
-  ASSERT_TRUE(child.waitForOutput("runs, seed", 30)) << child.out() << child.err();
+  ASSERT_TRUE(child.waitForLog("runs, seed", 30)) << child.out() << child.err();  // stderr
   std::this_thread::sleep_for(std::chrono::milliseconds(300));
   ASSERT_EQ(::kill(child.pid(), sig), 0);
   const int st = child.wait(20);

@@ -26,7 +26,7 @@ std::string defaultText(double v) {
 
 Cli::Cli(std::string app, std::string synopsis)
     : app_(std::move(app)), synopsis_(std::move(synopsis)) {
-  shared_.add_options()("help,h", "print this help and exit")(
+  general_.add_options()("help,h", "print this help and exit")(
       "version", "print the program's name and version and exit")(
       "quiet,q", "print no progress messages or notes (warnings and errors only)")(
       "verbose,v", "print debug messages too");
@@ -109,13 +109,16 @@ std::vector<std::string> Cli::rewriteAliases(int argc, char** argv) const {
 
 std::string Cli::help() const {
   std::ostringstream out;
-  out << synopsis_ << "\n\n" << own_ << "\n" << shared_ << "\nSee docs/cli.md.\n";
+  out << synopsis_ << "\n\n";
+  if (!shared_.options().empty()) out << shared_ << "\n";
+  if (!own_.options().empty()) out << own_ << "\n";
+  out << general_ << "\nThe options every app shares, exit statuses, old spellings: docs/cli.md\n";
   return out.str();
 }
 
 bool Cli::parse(int argc, char** argv) {
   po::options_description all;
-  all.add(own_).add(shared_);
+  all.add(shared_).add(own_).add(general_);
   po::store(po::command_line_parser(rewriteAliases(argc, argv))
                 .options(all)
                 .positional(positional_)

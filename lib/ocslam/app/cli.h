@@ -55,6 +55,7 @@ class Cli {
   std::string app_, synopsis_;
   boost::program_options::options_description shared_{"Common options"};
   boost::program_options::options_description own_{"Options"};
+  boost::program_options::options_description general_{"General options"};
   boost::program_options::positional_options_description positional_;
   std::map<std::string, std::string> aliases_;
   boost::program_options::variables_map vm_;
