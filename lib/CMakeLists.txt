@@ -66,6 +66,8 @@ ocslam_layer(output DEPS io eval replay PUBLIC_LIBS nlohmann_json::nlohmann_json
 target_compile_definitions(ocslam_output PRIVATE OCSLAM_VERSION="${PROJECT_VERSION}")
 ocslam_layer(app DEPS io eval batch replay output PUBLIC_LIBS Boost::program_options
              PRIVATE_LIBS spdlog::spdlog)
+# Where --plot finds tools/plot_ocslam.py (app/plot.h; $OCSLAM_TOOLS_DIR overrides).
+target_compile_definitions(ocslam_app PRIVATE OCSLAM_TOOLS_DIR="${PROJECT_SOURCE_DIR}/tools")
 
 # The umbrella target: every layer and the whole include root.
 add_library(ocslam INTERFACE)
