@@ -87,6 +87,15 @@ class Child {
     return true;
   }
 
+  /// Waits until stderr (the logs) contains `text` (false after `seconds` or at EOF).
+  bool waitForLog(const std::string& text, double seconds) {
+    const auto end = clock::now() + std::chrono::duration<double>(seconds);
+    while (err_text_.find(text) == std::string::npos) {
+      if (clock::now() > end || !pump(50)) return err_text_.find(text) != std::string::npos;
+    }
+    return true;
+  }
+
   /// Waits for the exit (SIGKILL after `seconds`); returns the wait status, -1 if it was killed.
   int wait(double seconds) {
     const auto end = clock::now() + std::chrono::duration<double>(seconds);
@@ -148,9 +157,9 @@ void expectInterruptedMonteCarloLeavesNothing(int sig, const char* said) {
   // as soon as the study has started.
   Child child({appPath("ocslam-montecarlo"), "--scenario", "table1", "--runs", "1000", "--seed",
                "3", "--threads", "2", "--filters", "std-ekf,oc-ekf", "--json", dir / "mc.json",
-               "--csv-dir", dir / "curves"});
+               "--out-dir", dir / "curves"});
   ASSERT_GT(child.pid(), 0);
-  ASSERT_TRUE(child.waitForOutput("runs, seed", 30)) << child.out() << child.err();
+  ASSERT_TRUE(child.waitForLog("runs, seed", 30)) << child.out() << child.err();  // stderr
   std::this_thread::sleep_for(std::chrono::milliseconds(300));
   ASSERT_EQ(::kill(child.pid(), sig), 0);
   const int st = child.wait(20);
@@ -286,7 +295,7 @@ TEST(Determinism, MonteCarloCurvesAreByteIdenticalForAnySeedRepeatAndThreadCount
     const auto r = run(appPath("ocslam-montecarlo") +
                        " -q --scenario table1 --loops 1 --runs 4 --seed 9 "
                        "--filters std-ekf,oc-ukf --threads " +
-                       threads + " --json " + json + " --csv-dir " + csv);
+                       threads + " --json " + json + " --out-dir " + csv);
     ASSERT_EQ(r.status, 0) << r.output;
     auto j = nlohmann::json::parse(readFile(json));
     eraseTimings(j);
