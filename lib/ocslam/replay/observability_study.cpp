@@ -10,7 +10,7 @@
 namespace ocslam::replay {
 
 bool estimatorLogsJacobians(const std::string& name) {
-  return name != "full-ukf" && name != "isam-like";
+  return registry::findEstimator(name).logs_jacobians;
 }
 
 double ObservabilityRow::smallestAt(int i) const {

@@ -13,7 +13,7 @@ namespace ocslam::replay {
 
 /// Whether estimator `name` logs the Jacobians (54) is built from. Not the full-state UKF (no
 /// per-block Jacobians) nor the smoother (it relinearises every factor at each re-solve).
-/// The one place that knows it (to come from the estimator's descriptor).
+/// The estimator's descriptor says so (registry::EstimatorDescriptor::logs_jacobians).
 bool estimatorLogsJacobians(const std::string& name);
 
 struct ObservabilityRow {
