@@ -1,4 +1,5 @@
-# All GoogleTest suites (tests/*_test.cpp) build into one binary; ctest sees every test case.
+# All GoogleTest suites (tests/*_test.cpp) build into one binary; ctest sees every test case,
+# each with one or two of the labels of tests/README.md: unit, dataset, app, soak.
 include(GoogleTest)
 file(GLOB OCSLAM_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
 add_executable(ocslam_tests ${OCSLAM_TEST_SOURCES})
@@ -12,4 +13,63 @@ target_compile_definitions(ocslam_tests PRIVATE
 if(OCSLAM_APPS)
   add_dependencies(ocslam_tests ${OCSLAM_APPS})
 endif()
-gtest_discover_tests(ocslam_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+
+# The tiers, as GoogleTest filter patterns (ctest test names are the gtest names). Each test
+# case is discovered exactly once: the lists below are disjoint, and `unit` is everything the
+# lists leave out. A new test that runs an executable, reads $OCSLAM_DATASETS or runs for long
+# belongs in one of them.
+# soak: long runs.
+set(OCSLAM_SOAK_TESTS
+  "Invariants/EveryEstimator.HundredThousandStepRunStaysHealthy/*")
+# dataset: needs the real datasets under $OCSLAM_DATASETS (skipped when they are absent).
+set(OCSLAM_DATASET_TESTS
+  "DataAssociationReplay.VictoriaParkRawFirst300Frames"
+  "VictoriaParkGraphLoader.GoldenCountsOnTheShippedFile"
+  "VictoriaParkGraphLoader.SqrtInformationCopyGivesTheSameProblem"
+  "VictoriaParkGraphLoader.MaxPosesTruncatesTheChain"
+  "MrclamLoader.GoldenCountsOnEveryRobot"
+  "MrclamLoader.Mrclam7Robot1AgreesWithVicon"
+  "MrclamLoader.MaxPosesTruncates"
+  "VictoriaParkRawLoader.GoldenCountsOnTheShippedFiles"
+  "VictoriaParkRawLoader.FrameAveragedControlsReproduceTheSampledDeadReckoning"
+  "MapVictoriaPark.*"
+  "OptimizedPaths/EveryConstantSizeEstimator.EveryStepMatchesTheDenseTextbookStepOnVictoriaPark/*"
+  "OptimizedPaths.StdEkfMatchesADenseTextbookEkfOnVictoriaPark")
+# app: runs the executables of apps/ (and the plot scripts).
+set(OCSLAM_APP_TESTS
+  "ReplayApp.*"
+  "MonteCarloApp.*"
+  "ObservabilityApp.*"
+  "OcslamMapApp.*"
+  "SimulatorApp.*"
+  "BearingOnlyMonteCarlo.AppRunsTheTable2Scenario"
+  "Formats/Corpus.EveryMalformedCaseExitsTwoNamingFileLineAndWhatWasExpected/*"
+  "Formats/Corpus.LegitimateVariantsLoad/*"
+  "Formats/Corpus.ALineOfSeveralMegabytesIsRejected/*"
+  "FormatDetection.UndetectableInputsNameThePathAndWhatWasExpected"
+  "ShardedMonteCarlo.*"
+  "TumTrajectory.ReplayWritesTumAndPose2dThatReadBack"
+  "ResultTable.AppReadsReplayAndMonteCarloResultsAndReportsBadFiles"
+  "Plots.*"
+  "Interrupt.SigintStopsAMonteCarloStudyAndLeavesNoFile"
+  "Interrupt.SigtermStopsAMonteCarloStudyAndLeavesNoFile"
+  "Determinism.ReplayGivesByteIdenticalJsonAndCsvAcrossRuns"
+  "Determinism.MonteCarloCurvesAreByteIdenticalForAnySeedRepeatAndThreadCount")
+# app and dataset: runs an executable on a real dataset.
+set(OCSLAM_APP_DATASET_TESTS
+  "RealDatasetReplay.*"
+  "Determinism.ReplayOfARealDatasetExcerptIsRepeatable")
+
+function(ocslam_discover_tier labels filter)
+  gtest_discover_tests(ocslam_tests TEST_FILTER "${filter}" DISCOVERY_TIMEOUT 60
+                       PROPERTIES LABELS "${labels}" TIMEOUT 600)
+endfunction()
+list(JOIN OCSLAM_SOAK_TESTS ":" soak)
+list(JOIN OCSLAM_DATASET_TESTS ":" dataset)
+list(JOIN OCSLAM_APP_TESTS ":" app)
+list(JOIN OCSLAM_APP_DATASET_TESTS ":" app_dataset)
+ocslam_discover_tier("soak" "${soak}")
+ocslam_discover_tier("dataset" "${dataset}")
+ocslam_discover_tier("app" "${app}")
+ocslam_discover_tier("app;dataset" "${app_dataset}")
+ocslam_discover_tier("unit" "-${soak}:${dataset}:${app}:${app_dataset}")

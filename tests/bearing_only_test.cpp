@@ -22,6 +22,7 @@
 #include "ocslam/replay/monte_carlo.h"
 #include "ocslam/replay/replay_engine.h"
 #include "ocslam/sim/simulator.h"
+#include "linearization_points.h"
 #include "test_support.h"
 
 namespace ocslam {
@@ -290,8 +291,74 @@ TEST_P(EveryEstimatorBearingOnly, ZeroNoiseRecordingReproducesTheTruth) {
     EXPECT_LT((m.p - rec.truth_landmarks.at(id)).norm(), tol) << GetParam() << " landmark " << id;
 }
 
+/// The estimator `name` on `rec` with its Jacobians logged, stepped here so that the analytic
+/// nullspace N = [I2, J p_R; 0 0 1; I2, J p_L1; ...] of the paper's system can be built at the
+/// points the estimator's rules name: for the Ideal-EKF the true robot pose at the first
+/// logged measurement and the true landmarks; for the FEJ-/OC-EKF the robot's and landmarks'
+/// nullspace entries that tests/linearization_points.h derives from the estimates alone; for
+/// the Std-EKF (which has no such point) the same FEJ entries.
+struct ObservabilityRun {
+  Eigen::MatrixXd M;  ///< the observability matrix (54) of the logged Jacobians
+  Eigen::MatrixXd N;  ///< the analytic nullspace, slots in the estimator's order
+};
+
+ObservabilityRun observabilityRun(const core::Recording& rec, const std::string& name) {
+  estimators::EstimatorOptions opt;
+  opt.log_jacobians = true;
+  auto est = registry::makeEstimator(name, opt);
+  testing::LinearizationPoints points(name == "std-ekf" ? "fej-ekf" : name, rec);
+  est->reset(rec);
+  int first_step = -1;
+  Eigen::Vector2d robot_entry = Eigen::Vector2d::Zero();
+  std::map<int, Eigen::Vector2d> landmark_entry;
+  for (std::size_t k = 0; k < rec.steps.size(); ++k) {
+    const core::Step& step = rec.steps[k];
+    if (k > 0) {
+      std::vector<int> ids;
+      for (const auto& o : step.observations) ids.push_back(o.landmark_id);
+      const core::Step& prev = rec.steps[k - 1];
+      const estimators::SlamState posterior = est->state();
+      est->propagate(prev.control, prev.Q, step.t - prev.t, ids);
+      points.propagation(static_cast<int>(k) - 1, posterior, est->state().robot(), ids);
+    }
+    for (const auto& obs : step.observations) {
+      const bool mapped = est->state().slotOf(obs.landmark_id) >= 0;
+      const core::Pose2 x_R = est->state().robot();
+      est->observe(obs);
+      const int slot = est->state().slotOf(obs.landmark_id);
+      if (!mapped && slot >= 0)
+        points.initialization(static_cast<int>(k), x_R, obs.landmark_id,
+                              est->state().landmark(slot));
+      if (first_step < 0 && !est->jacobianLog().empty() && !est->jacobianLog().back().propagation) {
+        first_step = static_cast<int>(k);
+        robot_entry = name == "ideal-ekf" ? Eigen::Vector2d(rec.truth.at(k).head<2>())
+                                          : points.robotEntry();
+      }
+    }
+  }
+  ObservabilityRun r;
+  const int landmarks = est->state().landmarkCount();
+  r.M = eval::observabilityMatrix(est->jacobianLog(), landmarks);
+  r.N = Eigen::MatrixXd::Zero(3 + 2 * landmarks, 3);
+  auto block = [&](int row, const Eigen::Vector2d& p) {
+    r.N.block<2, 2>(row, 0).setIdentity();
+    r.N(row, 2) = -p.y();
+    r.N(row + 1, 2) = p.x();
+  };
+  block(0, robot_entry);
+  r.N(2, 2) = 1.0;
+  for (int slot = 0; slot < landmarks; ++slot) {
+    const int id = est->state().ids()[slot];
+    block(3 + 2 * slot, name == "ideal-ekf" ? rec.truth_landmarks.at(id) : points.landmarkEntry(id));
+  }
+  return r;
+}
+
+double maxAbsOf(const Eigen::MatrixXd& A) { return A.size() ? A.cwiseAbs().maxCoeff() : 0.0; }
+
 // Section V-B for bearing-only SLAM: the observability matrix (54) of each estimator's own
-// Jacobians (the synthetic range-bearing initialisations included).
+// Jacobians (the synthetic range-bearing initialisations included) against the analytic
+// unobservable directions: two global translations and one rotation.
 TEST(BearingOnlyObservability, OcVariantsKeepTheThreeDimensionalNullspace) {
   const core::Recording rec = sim::simulate(shortTable2(2), 3);
   const std::map<std::string, int> expected = {
@@ -307,12 +374,32 @@ TEST(BearingOnlyObservability, OcVariantsKeepTheThreeDimensionalNullspace) {
     const auto& s = a.singular_values;
     EXPECT_EQ(a.dimension, dim) << name << ": smallest singular values (relative) "
                                 << (s.tail(4) / s(0)).transpose();
-    if (name == "oc-ekf" || name == "oc-ukf" || name == "fej-ekf") {
-      // ... and it is the nullspace of the estimator's own nullspace entries.
-      EXPECT_LT((M * a.nullspace).cwiseAbs().maxCoeff(), 1e-8 * s(0)) << name;
+    // Every estimator keeps the global translation, which needs no linearisation point:
+    // N_t = [I2; 0 0; I2; I2; ...] (H = A [-I2, -J dp, I2] (40) annihilates it by its form).
+    Eigen::MatrixXd N_t = Eigen::MatrixXd::Zero(M.cols(), 2);
+    N_t.topRows<2>().setIdentity();
+    for (int i = 3; i + 1 < M.cols(); i += 2) N_t.block<2, 2>(i, 0).setIdentity();
+    EXPECT_LT(maxAbsOf(M * N_t), 1e-9 * s(0)) << name;
+  }
+  // The EKFs against the analytic N at the points their rules name (observabilityRun): the
+  // Ideal-, FEJ- and OC-EKF annihilate all three columns and their numerical nullspace is the
+  // span of N; the Std-EKF annihilates the translations only.
+  for (const std::string name : {"ideal-ekf", "fej-ekf", "oc-ekf", "std-ekf"}) {
+    const ObservabilityRun r = observabilityRun(rec, name);
+    const eval::NullspaceAnalysis a = eval::analyzeNullspace(r.M);
+    const double scale = a.singular_values(0) * (1.0 + maxAbsOf(r.N));
+    EXPECT_LT(maxAbsOf(r.M * r.N.leftCols(2)), 1e-9 * scale) << name;
+    const double rotation = maxAbsOf(r.M * r.N.col(2));
+    if (name == "std-ekf") {
+      EXPECT_GT(rotation, 1e-3 * scale) << name;
+      EXPECT_EQ(a.dimension, 2) << name;
+    } else {
+      EXPECT_LT(rotation, 1e-9 * scale) << name;
+      ASSERT_EQ(a.dimension, 3) << name;
+      EXPECT_LT(eval::subspaceAngle(a.nullspace, r.N), 1e-6) << name;
     }
   }
-  // The Std-UKF's inferred Jacobians leave no unobservable direction.
+  // The Std-UKF's inferred Jacobians lose at least the rotation.
   estimators::EstimatorOptions opt;
   opt.log_jacobians = true;
   auto std_ukf = registry::makeEstimator("std-ukf", opt);

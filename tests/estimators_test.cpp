@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Eigenvalues>
+#include <Eigen/LU>
 #include <random>
 
 #include "ocslam/estimators/constant_size_ukf.h"
@@ -126,9 +127,17 @@ TEST(OcUkf, ConstrainedRegressionAnnihilatesU) {
     for (int i = 0; i < 15; ++i) U(i) = g(rng);
     const auto A1 = estimators::constrainedRegression(Pzx, Pxx, U);
     EXPECT_LT((A1 * U).cwiseAbs().maxCoeff(), 1e-9 * (1.0 + A1.cwiseAbs().maxCoeff()));
-    // Without the constraint active (U orthogonal to everything measured) it must differ from
-    // the unconstrained regression, or the test would pass for A1 = 0 too.
+    // A1 = 0 would pass the line above: A1 is not zero, and not the unconstrained regression
+    // (39) either, which does not annihilate a random U.
     EXPECT_GT(A1.cwiseAbs().maxCoeff(), 1e-6);
+    const Eigen::Matrix<double, 2, 5> A_free = Pzx * Pxx.inverse();
+    EXPECT_GT((A1 - A_free).cwiseAbs().maxCoeff(), 1e-6);
+    // With U orthogonal to the measured directions (the rows of A_free) the constraint is
+    // inactive and A1 is the unconstrained regression.
+    const Eigen::Matrix<double, 5, 3> U_free =
+        Eigen::FullPivLU<Eigen::Matrix<double, 2, 5>>(A_free).kernel();
+    const auto A1_free = estimators::constrainedRegression(Pzx, Pxx, U_free);
+    EXPECT_LT((A1_free - A_free).cwiseAbs().maxCoeff(), 1e-9 * (1.0 + A_free.cwiseAbs().maxCoeff()));
   }
 }
 

@@ -10,6 +10,7 @@
 #include <Eigen/Dense>
 #include <functional>
 #include <map>
+#include <optional>
 #include <random>
 
 #include "ocslam/estimators/constant_size_ukf.h"
@@ -18,6 +19,7 @@
 #include "ocslam/estimators/slam_state.h"
 #include "ocslam/io/victoria_park_isam.h"
 #include "ocslam/sim/simulator.h"
+#include "linearization_points.h"
 #include "test_support.h"
 
 namespace ocslam {
@@ -38,6 +40,17 @@ double maxAbs(const MatrixXd& A) { return A.size() ? A.cwiseAbs().maxCoeff() : 0
   const double d = maxAbs(A - B), tol = kTol * (1.0 + maxAbs(B));
   if (d <= tol) return ::testing::AssertionSuccess();
   return ::testing::AssertionFailure() << "max difference " << d << " > " << tol;
+}
+
+/// max |A - B| <= 1e-12 (1 + max |B|): for quantities computed by the same formula from the
+/// same inputs, where only the order of a few roundings can differ.
+::testing::AssertionResult nearTight(const MatrixXd& A, const MatrixXd& B) {
+  const double d = maxAbs(A - B), tol = 1e-12 * (1.0 + maxAbs(B));
+  if (A.rows() == B.rows() && A.cols() == B.cols() && d <= tol)
+    return ::testing::AssertionSuccess();
+  return ::testing::AssertionFailure() << "max difference " << d << " > " << tol << "\n"
+                                       << A << "\nvs\n"
+                                       << B;
 }
 
 double wrapped(double a) { return core::wrapAngle(a); }
@@ -166,7 +179,10 @@ TEST(OptimizedPaths, InPlaceAugmentationMatchesTheDenseCrossBlock) {
 
 // ------------------------------------------------------------------------------------------
 // Every constant-size estimator, step by step, against the dense textbook step from the same
-// prior state and the Jacobians the estimator logged.
+// prior state and the Jacobians the estimator logged. The EKFs' logged Jacobians are checked
+// first against the linearisation points of their rules, computed here from the estimates
+// (tests/linearization_points.h), so a wrong Std/Ideal/FEJ/OC point fails here and not only
+// in the observability tests.
 
 struct Snapshot {
   VectorXd x;
@@ -179,6 +195,7 @@ class Oracle {
  public:
   Oracle(const core::Recording& rec, estimators::Estimator& est) : rec_(rec), est_(est) {
     ukf_ = est.name().find("ukf") != std::string::npos;
+    if (!ukf_) points_.emplace(est.name(), rec);
   }
 
   void run() {
@@ -199,16 +216,24 @@ class Oracle {
     }
     EXPECT_GT(updates_, 0);
     EXPECT_GT(initializations_, 0);
+    if (!ukf_) EXPECT_EQ(points_checked_, updates_ + initializations_ + propagations_);
   }
 
  private:
   void checkPropagation(const ControlVec& o, const ControlCov& Q, double dt,
                         const std::vector<int>& ids) {
     const Snapshot before = snap(est_);
+    const estimators::SlamState posterior = est_.state();
     const int k = est_.step();
     est_.propagate(o, Q, dt, ids);
     const estimators::JacobianRecord& rec = est_.jacobianLog().back();
     ASSERT_TRUE(rec.propagation);
+    ++propagations_;
+    if (points_) {
+      const Eigen::Matrix3d Phi = points_->propagation(k, posterior, est_.state().robot(), ids);
+      EXPECT_TRUE(nearTight(rec.Phi_R, Phi)) << where() << "Phi_R at the rule's points";
+      ++points_checked_;
+    }
     const int n = static_cast<int>(before.x.size());
     const core::Pose2 x_R = before.x.head<3>();
     core::Pose2 x_new;
@@ -266,8 +291,22 @@ class Oracle {
         U.bottomRows<2>() = ukf->landmarkNullspace(slot);
       }
     }
+    const int k = est_.step();
+    std::optional<testing::MeasurementPoint> point;
+    if (points_ && slot >= 0) point = points_->update(k, est_.state(), obs.landmark_id);
     const estimators::ObservationOutcome outcome = est_.observe(obs);
     const estimators::JacobianRecord& rec = est_.jacobianLog().back();
+    if (points_ && slot < 0)
+      point = points_->initialization(k, x_R, obs.landmark_id,
+                                      est_.state().landmark(est_.state().slotOf(obs.landmark_id)));
+    if (point) {
+      MeasJacRobot H_R;
+      MeasJacLandmark H_L;
+      h.jacobians(point->phi, point->dp, &H_R, &H_L);
+      EXPECT_TRUE(nearTight(rec.H_R, H_R)) << where() << "H_R at the rule's point";
+      EXPECT_TRUE(nearTight(rec.H_L, H_L)) << where() << "H_L at the rule's point";
+      ++points_checked_;
+    }
 
     if (slot < 0) {  // initialisation (42)-(51)
       ASSERT_EQ(outcome, estimators::ObservationOutcome::kInitialized) << where();
@@ -380,7 +419,8 @@ class Oracle {
   const core::Recording& rec_;
   estimators::Estimator& est_;
   bool ukf_ = false;
-  int updates_ = 0, initializations_ = 0;
+  std::optional<testing::LinearizationPoints> points_;  ///< the EKFs' rules
+  int updates_ = 0, initializations_ = 0, propagations_ = 0, points_checked_ = 0;
 };
 
 core::Recording circleRecording() {

@@ -106,11 +106,16 @@ TEST(Simulator, SeedEqualToMapSeedDoesNotCorrelateNoiseWithTheMap) {
 TEST(Simulator, Table1HasThePapersSetup) {
   const sim::CircleScenario s;
   const core::Recording rec = sim::simulate(s, 1);
-  const std::size_t expected_poses =
-      static_cast<std::size_t>(std::llround(10 * 2 * kPi / (0.025 * 1.0))) + 1;
-  EXPECT_EQ(expected_poses, 2514u);
+  // 10 loops at w = v / r = 0.25 / 10 rad/s and dt = 1 s: round(10 * 2 pi / 0.025) + 1.
+  const std::size_t expected_poses = 2514;
   EXPECT_EQ(sim::poseCount(s), expected_poses);
   ASSERT_EQ(rec.steps.size(), expected_poses);
+  // Independently of that count: the true heading turns through the 10 loops, to within the
+  // one step of 0.025 rad that the rounding can add or drop.
+  double turned = 0;
+  for (std::size_t k = 1; k < rec.truth.size(); ++k)
+    turned += core::wrapAngle(rec.truth[k](2) - rec.truth[k - 1](2));
+  EXPECT_NEAR(turned, 10 * 2 * kPi, 0.025);
   ASSERT_TRUE(rec.hasTruth());
   EXPECT_EQ(rec.steps.back().t, 2513.0);
   EXPECT_EQ(rec.motion->name(), "unicycle");

@@ -1,0 +1,184 @@
+// Scoring paths of the replay, at library level with hand-computed expectations: a GPS file
+// as the reference (io::loadPositionFixes, eval::gpsReference), the choice of scored landmarks
+// of a MAP reference (eval::trajectoryReference), and runs that fail the state health checks
+// (counted in failed_runs, left out of the Monte-Carlo averages and of the partial results).
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <fstream>
+#include <limits>
+#include <memory>
+
+#include "ocslam/core/angles.h"
+#include "ocslam/core/input_error.h"
+#include "ocslam/eval/reference.h"
+#include "ocslam/io/position_fixes.h"
+#include "ocslam/models/range_bearing_model.h"
+#include "ocslam/models/unicycle_model.h"
+#include "ocslam/replay/evaluation.h"
+#include "ocslam/replay/monte_carlo.h"
+#include "ocslam/replay/monte_carlo_partial.h"
+#include "ocslam/sim/simulator.h"
+#include "test_support.h"
+
+namespace ocslam {
+namespace {
+
+/// Unicycle odometry at `v` m/s straight along x from the origin, steps 1 s apart; no
+/// observations unless the test adds them.
+core::Recording straightLine(int poses, double v) {
+  core::Recording rec;
+  rec.source = "straight line";
+  rec.motion = std::make_shared<models::UnicycleModel>();
+  rec.measurement = std::make_shared<models::RangeBearingModel>();
+  rec.start_cov = Eigen::Vector3d(1e-4, 1e-4, 1e-5).asDiagonal();
+  for (int k = 0; k < poses; ++k) {
+    core::Step s;
+    s.t = k;
+    s.control = ControlVec(2);
+    s.control << v, 0.0;
+    s.Q = Eigen::Vector2d(1e-4, 1e-4).asDiagonal();
+    rec.steps.push_back(s);
+  }
+  return rec;
+}
+
+TEST(GpsScoring, AGpsFileIsInterpolatedAndScoredAtTheStepsItCovers) {
+  // The estimate is exactly (k, 0) at t = k (noise-free odometry, no measurements).
+  const core::Recording rec = straightLine(4, 1.0);
+  testing::TempDir dir;
+  testing::writeFile(dir / "gps.txt",
+                     "# t x y\n"
+                     "0 0 0\n"        // t = 0: an exact fix at the estimate
+                     "0.95 1.0 1.0\n"  // t = 1: halfway between these two: (1.1, 1.0)
+                     "1.05 1.2 1.0\n"
+                     "2 2 0.5\n"    // t = 2: an exact fix 0.5 m off
+                     "3.5 3 0\n");  // t = 3: 0.5 s from 2 and 1.5 s gap: no reference
+  const std::vector<core::PositionFix> fixes = io::loadPositionFixes(dir / "gps.txt");
+  ASSERT_EQ(fixes.size(), 5u);
+  const eval::Reference ref = eval::gpsReference(rec, fixes, 0.1, 0.5);
+  const replay::EstimatorRun run = replay::runAndScore(rec, "std-ekf", {}, &ref);
+  ASSERT_EQ(run.failure_step, -1) << run.failure_reason;
+  for (int k = 0; k < 4; ++k)
+    ASSERT_LT((run.result.trajectory[k].x.head<2>() - Eigen::Vector2d(k, 0)).norm(), 1e-12);
+  EXPECT_EQ(run.errors.valid, (std::vector<char>{1, 1, 1, 0}));
+  ASSERT_TRUE(run.report.scored);
+  EXPECT_FALSE(run.report.errors.has_heading);
+  EXPECT_EQ(run.report.errors.scored_steps, 3u);
+  // Squared errors 0, 0.1^2 + 1^2 and 0.5^2 over the three scored steps.
+  EXPECT_NEAR(run.report.errors.robot_position_rmse_m, std::sqrt((0.0 + 1.01 + 0.25) / 3.0),
+              1e-12);
+}
+
+TEST(MapScoring, OnlyTheChosenLandmarksAreScored) {
+  // Two landmarks mapped at pose 0 from the origin, at (4, 0) and (0, 5); the robot stands
+  // still for a second pose. The reference puts them at (5, 0) (1 m off) and (0, 8) (3 m off).
+  core::Recording rec = straightLine(2, 0.0);
+  core::Observation a, b;
+  a.landmark_id = 1;
+  a.z = Eigen::Vector2d(4.0, 0.0);
+  a.R = Eigen::Vector2d(0.01, 1e-4).asDiagonal();
+  b = a;
+  b.landmark_id = 2;
+  b.z = Eigen::Vector2d(5.0, core::kPi / 2);
+  rec.steps[0].observations = {a, b};
+  const std::vector<core::Pose2> poses(2, core::Pose2::Zero());
+  const std::map<int, Eigen::Vector2d> landmarks = {{1, Eigen::Vector2d(5, 0)},
+                                                    {2, Eigen::Vector2d(0, 8)}};
+  const eval::Reference only_1 = eval::trajectoryReference(rec, poses, landmarks, {1});
+  const eval::Reference all = eval::trajectoryReference(rec, poses, landmarks);
+  const replay::EstimatorRun r1 = replay::runAndScore(rec, "oc-ekf", {}, &only_1);
+  const replay::EstimatorRun r_all = replay::runAndScore(rec, "oc-ekf", {}, &all);
+  ASSERT_TRUE(r1.report.scored && r_all.report.scored);
+  EXPECT_TRUE(r1.report.errors.has_landmarks);
+  EXPECT_NEAR(r1.report.errors.landmark_position_rmse_m, 1.0, 1e-12);
+  // Per pose the mean of 1^2 and 3^2 over the two landmarks, then over the poses: sqrt(5).
+  EXPECT_NEAR(r_all.report.errors.landmark_position_rmse_m, std::sqrt(5.0), 1e-12);
+  EXPECT_EQ(r1.errors.landmark_count, (std::vector<int>{1, 1}));
+  EXPECT_EQ(r_all.errors.landmark_count, (std::vector<int>{2, 2}));
+  // A landmark id the estimator never mapped scores nothing.
+  const eval::Reference none = eval::trajectoryReference(rec, poses, landmarks, {9});
+  const replay::EstimatorRun r_none = replay::runAndScore(rec, "oc-ekf", {}, &none);
+  EXPECT_EQ(r_none.errors.landmark_count, (std::vector<int>{0, 0}));
+  EXPECT_FALSE(r_none.report.errors.has_landmarks);
+}
+
+// ---- runs that fail the health checks ------------------------------------------------------
+
+sim::CircleScenario shortCircle() {
+  sim::CircleScenario sc;
+  sc.loops = 1;
+  sc.landmarks = 8;
+  return sc;
+}
+
+constexpr std::uint64_t kStudySeed = 5;
+
+/// The recording of a run; run 1 of the study gets a NaN control halfway, so its state stops
+/// being finite and fails the health checks.
+core::Recording simulateWithPoisonedRun(std::uint64_t seed) {
+  core::Recording rec = sim::simulate(shortCircle(), seed);
+  if (seed == replay::runSeed(kStudySeed, 1))
+    rec.steps[rec.steps.size() / 2].control(0) = std::numeric_limits<double>::quiet_NaN();
+  return rec;
+}
+
+TEST(FailedRuns, AreCountedAndLeftOutOfTheAveragesAndThePartials) {
+  const std::vector<std::string> names = {"std-ekf", "oc-ukf"};
+  replay::MonteCarloOptions o;
+  o.runs = 3;
+  o.seed = kStudySeed;
+  o.threads = 2;
+  const replay::MonteCarloResult mc = replay::runMonteCarlo(simulateWithPoisonedRun, names, o);
+  ASSERT_EQ(mc.estimators.size(), names.size());
+
+  for (std::size_t e = 0; e < names.size(); ++e) {
+    SCOPED_TRACE(names[e]);
+    // Run 1 on its own: it fails, at the step after the NaN control.
+    const core::Recording poisoned = simulateWithPoisonedRun(replay::runSeed(kStudySeed, 1));
+    const replay::EstimatorRun bad = replay::runAndScore(poisoned, names[e], {});
+    EXPECT_EQ(bad.failure_step, static_cast<int>(poisoned.steps.size() / 2) + 1);
+    EXPECT_FALSE(bad.report.scored);
+
+    const replay::MonteCarloEstimatorResult& r = mc.estimators[e];
+    EXPECT_EQ(r.failed_runs, 1);
+    EXPECT_EQ(r.accumulator.runs(), 2);
+    // The averages are those of runs 0 and 2 alone, bit for bit.
+    eval::MonteCarloAccumulator good;
+    for (int i : {0, 2})
+      good.add(replay::runAndScore(simulateWithPoisonedRun(replay::runSeed(kStudySeed, i)),
+                                   names[e], {})
+                   .errors);
+    const eval::ErrorSummary got = r.accumulator.summary(), want = good.summary();
+    EXPECT_EQ(got.robot_position_rmse_m, want.robot_position_rmse_m);
+    EXPECT_EQ(got.robot_heading_rmse_rad, want.robot_heading_rmse_rad);
+    EXPECT_EQ(got.robot_pose_nees, want.robot_pose_nees);
+    EXPECT_EQ(got.landmark_position_rmse_m, want.landmark_position_rmse_m);
+    EXPECT_EQ(got.landmark_position_nees, want.landmark_position_nees);
+    EXPECT_TRUE(std::isfinite(got.robot_pose_nees));
+  }
+
+  // The partial result carries the failed run, and a merge keeps it out of the averages.
+  testing::TempDir dir;
+  const nlohmann::json study = {{"scenario", "short circle"}, {"runs", 3}};
+  const nlohmann::json partial = replay::partialJson(study, "t", {1, 1}, mc, 2);
+  std::ofstream(dir / "p.json") << partial.dump();
+  const replay::MergedStudy merged = replay::mergePartials({dir / "p.json"});
+  ASSERT_EQ(merged.result.estimators.size(), names.size());
+  for (std::size_t e = 0; e < names.size(); ++e) {
+    EXPECT_EQ(merged.result.estimators[e].failed_runs, 1) << names[e];
+    EXPECT_EQ(merged.result.estimators[e].accumulator.runs(), 2) << names[e];
+    EXPECT_EQ(merged.result.estimators[e].accumulator.summary().robot_pose_nees,
+              mc.estimators[e].accumulator.summary().robot_pose_nees)
+        << names[e];
+  }
+  // A partial that lost the count (2 scored + 0 failed of 3 runs) is rejected.
+  nlohmann::json lost = partial;
+  lost["filters"][0]["failed_runs"] = 0;
+  std::ofstream(dir / "lost.json") << lost.dump();
+  EXPECT_THROW(replay::mergePartials({dir / "lost.json"}), core::InputError);
+}
+
+}  // namespace
+}  // namespace ocslam
