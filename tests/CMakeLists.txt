@@ -60,16 +60,24 @@ set(OCSLAM_APP_DATASET_TESTS
   "RealDatasetReplay.*"
   "Determinism.ReplayOfARealDatasetExcerptIsRepeatable")
 
-function(ocslam_discover_tier labels filter)
-  gtest_discover_tests(ocslam_tests TEST_FILTER "${filter}" DISCOVERY_TIMEOUT 60
-                       PROPERTIES LABELS "${labels}" TIMEOUT 600)
+function(ocslam_discover_tier tier label filter)
+  gtest_discover_tests(ocslam_tests TEST_FILTER "${filter}" TEST_LIST ocslam_${tier}_tests
+                       DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${label} TIMEOUT 600)
 endfunction()
 list(JOIN OCSLAM_SOAK_TESTS ":" soak)
 list(JOIN OCSLAM_DATASET_TESTS ":" dataset)
 list(JOIN OCSLAM_APP_TESTS ":" app)
 list(JOIN OCSLAM_APP_DATASET_TESTS ":" app_dataset)
-ocslam_discover_tier("soak" "${soak}")
-ocslam_discover_tier("dataset" "${dataset}")
-ocslam_discover_tier("app" "${app}")
-ocslam_discover_tier("app;dataset" "${app_dataset}")
-ocslam_discover_tier("unit" "-${soak}:${dataset}:${app}:${app_dataset}")
+ocslam_discover_tier(soak soak "${soak}")
+ocslam_discover_tier(dataset dataset "${dataset}")
+ocslam_discover_tier(app app "${app}")
+ocslam_discover_tier(app_dataset app "${app_dataset}")
+ocslam_discover_tier(unit unit "-${soak}:${dataset}:${app}:${app_dataset}")
+# The PROPERTIES of gtest_discover_tests cannot carry a list, so the second label of the
+# app-and-dataset tests is set by a ctest include file read after the discovered tests'.
+file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/ocslam_tests_labels.cmake
+     "if(ocslam_app_dataset_tests)\n"
+     "  set_tests_properties(\${ocslam_app_dataset_tests} PROPERTIES LABELS \"app;dataset\")\n"
+     "endif()\n")
+set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES
+             ${CMAKE_CURRENT_BINARY_DIR}/ocslam_tests_labels.cmake)

@@ -375,9 +375,11 @@ TEST(DataAssociationReplay, VictoriaParkRawFirst300Frames) {
     options.associator = &assoc;
     const replay::ReplayResult res = replay::replay(rec, *est, options);
     const association::AssociatorCounters& a = res.association;
-    // About 50 trees in the first minute; every detection a new tree would give about 2000.
-    EXPECT_GE(res.final_map.size(), 20u);
-    EXPECT_LE(res.final_map.size(), 120u);
+    // 49 trees in the first minute (every detection a new tree would give about 2000). The
+    // replay is deterministic (fixed data, single thread, no random draws), so the count is
+    // exact; on another compiler a different rounding could flip one gate decision, and then
+    // this number is to be re-measured, not widened.
+    EXPECT_EQ(res.final_map.size(), 49u);
     EXPECT_EQ(a.new_landmarks, static_cast<std::int64_t>(res.final_map.size()));
     EXPECT_GT(a.matched, 0.7 * static_cast<double>(a.observations));
     EXPECT_GT(a.clutter_dropped, 0);

@@ -23,10 +23,8 @@ namespace {
 core::Observation rangeBearing(int id, double range, double bearing) {
   core::Observation o;
   o.landmark_id = id;
-  o.z = MeasVec(2);
-  o.z << range, bearing;
-  o.R = MeasCov(2, 2);
-  o.R << 0.01, 0.0, 0.0, 1e-4;
+  o.z = Eigen::Vector2d(range, bearing);
+  o.R = Eigen::Vector2d(0.01, 1e-4).asDiagonal();
   return o;
 }
 

@@ -216,7 +216,9 @@ class Oracle {
     }
     EXPECT_GT(updates_, 0);
     EXPECT_GT(initializations_, 0);
-    if (!ukf_) EXPECT_EQ(points_checked_, updates_ + initializations_ + propagations_);
+    if (!ukf_) {
+      EXPECT_EQ(points_checked_, updates_ + initializations_ + propagations_);
+    }
   }
 
  private:

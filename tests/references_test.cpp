@@ -82,6 +82,10 @@ TEST(RealDatasetReplay, VictoriaParkRawExcerptAgainstGps) {
     const double rmse = f["robot_position_rmse_m"];
     EXPECT_GT(rmse, 0.0);
     EXPECT_LT(rmse, 10.0) << f["name"];  // the first 400 frames (~90 s) stay close to GPS
+    // The deterministic values of this excerpt (1.29247 m and 1.29719 m when measured); 1 mm
+    // leaves room for another compiler's rounding, not for a change of the estimates.
+    const double expected = f["name"] == "oc-ekf" ? 1.29247 : 1.29719;
+    EXPECT_NEAR(rmse, expected, 1e-3) << f["name"];
     EXPECT_GT(f["landmarks_mapped"].get<int>(), 10);
     EXPECT_LT(f["landmarks_mapped"].get<int>(), 200);  // clutter does not flood the map
     EXPECT_GT(f["association"]["matched"].get<int>(), 1000);
