@@ -13,10 +13,10 @@
 #include <vector>
 
 #include "ocslam/association/data_associator.h"
-#include "ocslam/registry/estimator_registry.h"
 #include "ocslam/estimators/slam_state.h"
 #include "ocslam/io/victoria_park_raw.h"
 #include "ocslam/models/range_bearing_model.h"
+#include "ocslam/registry/estimator_registry.h"
 #include "ocslam/replay/replay_engine.h"
 #include "ocslam/sim/simulator.h"
 #include "test_support.h"

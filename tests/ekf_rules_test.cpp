@@ -67,8 +67,8 @@ Eigen::Matrix2d innovationCovariance(const estimators::Estimator& est, int id,
   const int li = estimators::SlamState::index(s.slotOf(id));
   MeasJacRobot H_R;
   MeasJacLandmark H_L;
-  models::RangeBearingModel().jacobians(s.robot()(2), s.landmark(s.slotOf(id)) - s.robot().head<2>(),
-                                        &H_R, &H_L);
+  models::RangeBearingModel().jacobians(s.robot()(2),
+                                        s.landmark(s.slotOf(id)) - s.robot().head<2>(), &H_R, &H_L);
   Eigen::Matrix<double, 2, 5> H;
   H << H_R, H_L;
   Eigen::Matrix<double, 5, 5> P;
@@ -185,16 +185,17 @@ TEST(OcEkf, ConstrainedRobotPointSolvesItsLeastSquaresProblem) {
     b.segment<2>(6 + 2 * i) = i == 0 ? c1 : c2;
   }
   K.topRightCorner<6, 4>() = K.bottomLeftCorner<4, 6>().transpose();
-  const Eigen::Matrix<double, 10, 1> sol = Eigen::FullPivLU<Eigen::Matrix<double, 10, 10>>(K).solve(b);
+  const Eigen::Matrix<double, 10, 1> sol =
+      Eigen::FullPivLU<Eigen::Matrix<double, 10, 10>>(K).solve(b);
   const Eigen::Vector2d p_star = sol.head<2>();
   ASSERT_GT((p_star - s.robot().head<2>()).norm(), 1e-3);  // the constraint is active
 
   // Duplicates and an unmapped id in the next step's list change nothing.
   estimators::Ekf copy = oc;
   oc.propagate(rec.steps[1].control, rec.steps[1].Q, 1.0, {2, 1, 7, 1});
-  EXPECT_LT((startPoint(oc.jacobianLog().back().Phi_R, oc.state().robot().head<2>()) - p_star)
-                .norm(),
-            1e-12);
+  EXPECT_LT(
+      (startPoint(oc.jacobianLog().back().Phi_R, oc.state().robot().head<2>()) - p_star).norm(),
+      1e-12);
   // With no mapped landmark measured next, p*_R is the estimate itself (the Std-EKF's point).
   copy.propagate(rec.steps[1].control, rec.steps[1].Q, 1.0, {7});
   EXPECT_LT((startPoint(copy.jacobianLog().back().Phi_R, copy.state().robot().head<2>()) -

@@ -9,12 +9,12 @@
 #include <random>
 
 #include "ocslam/estimators/constant_size_ukf.h"
-#include "ocslam/registry/estimator_registry.h"
 #include "ocslam/estimators/full_state_ukf.h"
 #include "ocslam/estimators/unscented_transform.h"
 #include "ocslam/eval/observability.h"
 #include "ocslam/models/range_bearing_model.h"
 #include "ocslam/models/unicycle_model.h"
+#include "ocslam/registry/estimator_registry.h"
 #include "ocslam/replay/replay_engine.h"
 #include "ocslam/sim/simulator.h"
 
@@ -137,7 +137,8 @@ TEST(OcUkf, ConstrainedRegressionAnnihilatesU) {
     const Eigen::Matrix<double, 5, 3> U_free =
         Eigen::FullPivLU<Eigen::Matrix<double, 2, 5>>(A_free).kernel();
     const auto A1_free = estimators::constrainedRegression(Pzx, Pxx, U_free);
-    EXPECT_LT((A1_free - A_free).cwiseAbs().maxCoeff(), 1e-9 * (1.0 + A_free.cwiseAbs().maxCoeff()));
+    EXPECT_LT((A1_free - A_free).cwiseAbs().maxCoeff(),
+              1e-9 * (1.0 + A_free.cwiseAbs().maxCoeff()));
   }
 }
 

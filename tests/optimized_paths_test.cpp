@@ -13,13 +13,13 @@
 #include <optional>
 #include <random>
 
+#include "linearization_points.h"
 #include "ocslam/estimators/constant_size_ukf.h"
-#include "ocslam/registry/estimator_registry.h"
 #include "ocslam/estimators/full_state_ukf.h"
 #include "ocslam/estimators/slam_state.h"
 #include "ocslam/io/victoria_park_isam.h"
+#include "ocslam/registry/estimator_registry.h"
 #include "ocslam/sim/simulator.h"
-#include "linearization_points.h"
 #include "test_support.h"
 
 namespace ocslam {

@@ -50,7 +50,7 @@ TEST(GpsScoring, AGpsFileIsInterpolatedAndScoredAtTheStepsItCovers) {
   testing::TempDir dir;
   testing::writeFile(dir / "gps.txt",
                      "# t x y\n"
-                     "0 0 0\n"        // t = 0: an exact fix at the estimate
+                     "0 0 0\n"         // t = 0: an exact fix at the estimate
                      "0.95 1.0 1.0\n"  // t = 1: halfway between these two: (1.1, 1.0)
                      "1.05 1.2 1.0\n"
                      "2 2 0.5\n"    // t = 2: an exact fix 0.5 m off
@@ -67,8 +67,7 @@ TEST(GpsScoring, AGpsFileIsInterpolatedAndScoredAtTheStepsItCovers) {
   EXPECT_FALSE(run.report.errors.has_heading);
   EXPECT_EQ(run.report.errors.scored_steps, 3u);
   // Squared errors 0, 0.1^2 + 1^2 and 0.5^2 over the three scored steps.
-  EXPECT_NEAR(run.report.errors.robot_position_rmse_m, std::sqrt((0.0 + 1.01 + 0.25) / 3.0),
-              1e-12);
+  EXPECT_NEAR(run.report.errors.robot_position_rmse_m, std::sqrt((0.0 + 1.01 + 0.25) / 3.0), 1e-12);
 }
 
 TEST(MapScoring, OnlyTheChosenLandmarksAreScored) {
@@ -147,9 +146,9 @@ TEST(FailedRuns, AreCountedAndLeftOutOfTheAveragesAndThePartials) {
     // The averages are those of runs 0 and 2 alone, bit for bit.
     eval::MonteCarloAccumulator good;
     for (int i : {0, 2})
-      good.add(replay::runAndScore(simulateWithPoisonedRun(replay::runSeed(kStudySeed, i)),
-                                   names[e], {})
-                   .errors);
+      good.add(
+          replay::runAndScore(simulateWithPoisonedRun(replay::runSeed(kStudySeed, i)), names[e], {})
+              .errors);
     const eval::ErrorSummary got = r.accumulator.summary(), want = good.summary();
     EXPECT_EQ(got.robot_position_rmse_m, want.robot_position_rmse_m);
     EXPECT_EQ(got.robot_heading_rmse_rad, want.robot_heading_rmse_rad);
