@@ -1,4 +1,5 @@
-# All GoogleTest suites (tests/*_test.cpp) build into one binary; ctest sees every test case.
+# All GoogleTest suites (tests/*_test.cpp) build into one binary; ctest sees every test case,
+# each with one or two of the labels of tests/README.md: unit, dataset, app, soak.
 include(GoogleTest)
 file(GLOB OCSLAM_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
 add_executable(ocslam_tests ${OCSLAM_TEST_SOURCES})
@@ -12,4 +13,71 @@ target_compile_definitions(ocslam_tests PRIVATE
 if(OCSLAM_APPS)
   add_dependencies(ocslam_tests ${OCSLAM_APPS})
 endif()
-gtest_discover_tests(ocslam_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+
+# The tiers, as GoogleTest filter patterns (ctest test names are the gtest names). Each test
+# case is discovered exactly once: the lists below are disjoint, and `unit` is everything the
+# lists leave out. A new test that runs an executable, reads $OCSLAM_DATASETS or runs for long
+# belongs in one of them.
+# soak: long runs.
+set(OCSLAM_SOAK_TESTS
+  "Invariants/EveryEstimator.HundredThousandStepRunStaysHealthy/*")
+# dataset: needs the real datasets under $OCSLAM_DATASETS (skipped when they are absent).
+set(OCSLAM_DATASET_TESTS
+  "DataAssociationReplay.VictoriaParkRawFirst300Frames"
+  "VictoriaParkGraphLoader.GoldenCountsOnTheShippedFile"
+  "VictoriaParkGraphLoader.SqrtInformationCopyGivesTheSameProblem"
+  "VictoriaParkGraphLoader.MaxPosesTruncatesTheChain"
+  "MrclamLoader.GoldenCountsOnEveryRobot"
+  "MrclamLoader.Mrclam7Robot1AgreesWithVicon"
+  "MrclamLoader.MaxPosesTruncates"
+  "VictoriaParkRawLoader.GoldenCountsOnTheShippedFiles"
+  "VictoriaParkRawLoader.FrameAveragedControlsReproduceTheSampledDeadReckoning"
+  "MapVictoriaPark.*"
+  "OptimizedPaths/EveryConstantSizeEstimator.EveryStepMatchesTheDenseTextbookStepOnVictoriaPark/*"
+  "OptimizedPaths.StdEkfMatchesADenseTextbookEkfOnVictoriaPark")
+# app: runs the executables of apps/ (and the plot scripts).
+set(OCSLAM_APP_TESTS
+  "ReplayApp.*"
+  "MonteCarloApp.*"
+  "ObservabilityApp.*"
+  "OcslamMapApp.*"
+  "SimulatorApp.*"
+  "BearingOnlyMonteCarlo.AppRunsTheTable2Scenario"
+  "Formats/Corpus.EveryMalformedCaseExitsTwoNamingFileLineAndWhatWasExpected/*"
+  "Formats/Corpus.LegitimateVariantsLoad/*"
+  "Formats/Corpus.ALineOfSeveralMegabytesIsRejected/*"
+  "FormatDetection.UndetectableInputsNameThePathAndWhatWasExpected"
+  "ShardedMonteCarlo.*"
+  "TumTrajectory.ReplayWritesTumAndPose2dThatReadBack"
+  "ResultTable.AppReadsReplayAndMonteCarloResultsAndReportsBadFiles"
+  "Plots.*"
+  "Interrupt.SigintStopsAMonteCarloStudyAndLeavesNoFile"
+  "Interrupt.SigtermStopsAMonteCarloStudyAndLeavesNoFile"
+  "Determinism.ReplayGivesByteIdenticalJsonAndCsvAcrossRuns"
+  "Determinism.MonteCarloCurvesAreByteIdenticalForAnySeedRepeatAndThreadCount")
+# app and dataset: runs an executable on a real dataset.
+set(OCSLAM_APP_DATASET_TESTS
+  "RealDatasetReplay.*"
+  "Determinism.ReplayOfARealDatasetExcerptIsRepeatable")
+
+function(ocslam_discover_tier tier label filter)
+  gtest_discover_tests(ocslam_tests TEST_FILTER "${filter}" TEST_LIST ocslam_${tier}_tests
+                       DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${label} TIMEOUT 600)
+endfunction()
+list(JOIN OCSLAM_SOAK_TESTS ":" soak)
+list(JOIN OCSLAM_DATASET_TESTS ":" dataset)
+list(JOIN OCSLAM_APP_TESTS ":" app)
+list(JOIN OCSLAM_APP_DATASET_TESTS ":" app_dataset)
+ocslam_discover_tier(soak soak "${soak}")
+ocslam_discover_tier(dataset dataset "${dataset}")
+ocslam_discover_tier(app app "${app}")
+ocslam_discover_tier(app_dataset app "${app_dataset}")
+ocslam_discover_tier(unit unit "-${soak}:${dataset}:${app}:${app_dataset}")
+# The PROPERTIES of gtest_discover_tests cannot carry a list, so the second label of the
+# app-and-dataset tests is set by a ctest include file read after the discovered tests'.
+file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/ocslam_tests_labels.cmake
+     "if(ocslam_app_dataset_tests)\n"
+     "  set_tests_properties(\${ocslam_app_dataset_tests} PROPERTIES LABELS \"app;dataset\")\n"
+     "endif()\n")
+set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES
+             ${CMAKE_CURRENT_BINARY_DIR}/ocslam_tests_labels.cmake)
