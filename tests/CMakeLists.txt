@@ -37,6 +37,7 @@ set(OCSLAM_DATASET_TESTS
   "OptimizedPaths.StdEkfMatchesADenseTextbookEkfOnVictoriaPark")
 # app: runs the executables of apps/ (and the plot scripts).
 set(OCSLAM_APP_TESTS
+  "Cli.*"
   "ReplayApp.*"
   "MonteCarloApp.*"
   "ObservabilityApp.*"
