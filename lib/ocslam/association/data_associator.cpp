@@ -15,6 +15,13 @@ namespace {
 
 constexpr double kInfinity = std::numeric_limits<double>::infinity();
 
+/// What became of a newcomer in DataAssociator::extendCandidates (newcomer_state_).
+enum NewcomerState : char {
+  kNewcomerFree,       ///< not fused into an existing candidate
+  kNewcomerAssigned,   ///< fused into one
+  kNewcomerContested,  ///< its best compatible candidate was taken by another newcomer
+};
+
 }  // namespace
 
 DataAssociator::DataAssociator(AssociatorOptions options) : options_(options) {
@@ -233,8 +240,7 @@ void DataAssociator::confirm(core::Observation& obs, int index) {
   ++counters_.new_landmarks;
 }
 
-void DataAssociator::handleNewcomers(const core::Pose2& x_R, const core::MeasurementModel& model,
-                                     std::vector<core::Observation>& frame) {
+void DataAssociator::expireCandidates() {
   // Candidates whose window has passed are clutter.
   const std::size_t before = candidates_.size();
   candidates_.erase(std::remove_if(candidates_.begin(), candidates_.end(),
@@ -245,8 +251,10 @@ void DataAssociator::handleNewcomers(const core::Pose2& x_R, const core::Measure
                     candidates_.end());
   counters_.clutter_dropped += static_cast<std::int64_t>(before - candidates_.size());
   for (Candidate& c : candidates_) c.seen_this_frame = false;
-  if (newcomers_.empty()) return;
+}
 
+void DataAssociator::placeNewcomers(const core::Pose2& x_R, const core::MeasurementModel& model,
+                                    const std::vector<core::Observation>& frame) {
   // Each newcomer's position and its measurement-noise covariance P = G_z R G_z^T, with
   // G_z = C(phi) (grad h(r))^-1 the Jacobian of the inverse model (42) in z.
   const int n_new = static_cast<int>(newcomers_.size());
@@ -261,36 +269,39 @@ void DataAssociator::handleNewcomers(const core::Pose2& x_R, const core::Measure
     newcomer_p_[n] = x_R.head<2>() + C * r;
     newcomer_P_[n] = G_z * obs.R * G_z.transpose();
   }
+}
 
-  const double gate = threshold(2);
-  auto compatible = [&](int n, const Candidate& c, double* d2) {
-    const Eigen::Vector2d diff = newcomer_p_[n] - c.p;
-    if (options_.candidate_max_distance > 0 && diff.norm() > options_.candidate_max_distance)
-      return false;
-    *d2 = diff.dot((newcomer_P_[n] + c.P).ldlt().solve(diff));
-    return *d2 <= gate;
-  };
+bool DataAssociator::newcomerFits(int n, const Candidate& c, double* d2) const {
+  const Eigen::Vector2d diff = newcomer_p_[n] - c.p;
+  if (options_.candidate_max_distance > 0 && diff.norm() > options_.candidate_max_distance)
+    return false;
+  *d2 = diff.dot((newcomer_P_[n] + c.P).ldlt().solve(diff));
+  return *d2 <= threshold(2);
+}
 
+void DataAssociator::pairNewcomersWithCandidates() {
   candidate_pairs_.clear();
+  const int n_new = static_cast<int>(newcomers_.size());
   const int existing = static_cast<int>(candidates_.size());
   for (int n = 0; n < n_new; ++n)
     for (int c = 0; c < existing; ++c) {
       double d2 = 0.0;
-      if (compatible(n, candidates_[c], &d2)) candidate_pairs_.push_back({d2, n, c});
+      if (newcomerFits(n, candidates_[c], &d2)) candidate_pairs_.push_back({d2, n, c});
     }
   std::sort(candidate_pairs_.begin(), candidate_pairs_.end());
+}
 
-  enum : char { kFree, kAssigned, kContested };  // kContested: its candidate was taken
-  newcomer_state_.assign(n_new, kFree);
+bool DataAssociator::extendCandidates(std::vector<core::Observation>& frame) {
+  newcomer_state_.assign(newcomers_.size(), kNewcomerFree);
   bool any_confirmed = false;
   for (const Pairing& p : candidate_pairs_) {
     Candidate& c = candidates_[p.target];
-    if (newcomer_state_[p.obs] == kAssigned) continue;
+    if (newcomer_state_[p.obs] == kNewcomerAssigned) continue;
     if (c.seen_this_frame) {
-      newcomer_state_[p.obs] = kContested;
+      newcomer_state_[p.obs] = kNewcomerContested;
       continue;
     }
-    newcomer_state_[p.obs] = kAssigned;
+    newcomer_state_[p.obs] = kNewcomerAssigned;
     c.seen_this_frame = true;
     // Information-weighted fusion of the sighting into the candidate.
     const Eigen::Matrix2d info_c = c.P.inverse(), info_n = newcomer_P_[p.obs].inverse();
@@ -301,23 +312,27 @@ void DataAssociator::handleNewcomers(const core::Pose2& x_R, const core::Measure
     const int index = newcomers_[p.obs];
     if (c.sightings >= options_.confirmations) {
       confirm(frame[index], index);
-      c.sightings = -1;  // confirmed: removed below
+      c.sightings = -1;  // confirmed: removed by handleNewcomers
       any_confirmed = true;
     } else {
       decisions_[index] = Decision::kProvisional;
       ++counters_.candidate_sightings;
     }
   }
+  return any_confirmed;
+}
 
+void DataAssociator::startCandidates(int existing, std::vector<core::Observation>& frame) {
   // Free newcomers start candidates, unless they are a second sighting (in this frame) of a
   // candidate that another newcomer already extended or started: those are ambiguous.
+  const int n_new = static_cast<int>(newcomers_.size());
   for (int n = 0; n < n_new; ++n) {
-    if (newcomer_state_[n] == kAssigned) continue;
+    if (newcomer_state_[n] == kNewcomerAssigned) continue;
     const int index = newcomers_[n];
-    bool duplicate = newcomer_state_[n] == kContested;
+    bool duplicate = newcomer_state_[n] == kNewcomerContested;
     for (std::size_t c = existing; c < candidates_.size() && !duplicate; ++c) {
       double d2 = 0.0;
-      duplicate = compatible(n, candidates_[c], &d2);
+      duplicate = newcomerFits(n, candidates_[c], &d2);
     }
     if (duplicate) {
       ++counters_.ambiguous_dropped;
@@ -337,6 +352,17 @@ void DataAssociator::handleNewcomers(const core::Pose2& x_R, const core::Measure
     candidates_.push_back(c);
     decisions_[index] = Decision::kProvisional;
   }
+}
+
+void DataAssociator::handleNewcomers(const core::Pose2& x_R, const core::MeasurementModel& model,
+                                     std::vector<core::Observation>& frame) {
+  expireCandidates();
+  if (newcomers_.empty()) return;
+  placeNewcomers(x_R, model, frame);
+  const int existing = static_cast<int>(candidates_.size());
+  pairNewcomersWithCandidates();
+  const bool any_confirmed = extendCandidates(frame);
+  startCandidates(existing, frame);
   if (any_confirmed)
     candidates_.erase(std::remove_if(candidates_.begin(), candidates_.end(),
                                      [](const Candidate& c) { return c.sightings < 0; }),

@@ -42,11 +42,11 @@
 #include <utility>
 #include <vector>
 
+#include "ocslam/core/measurement_model.h"
 #include "ocslam/core/pose2.h"
 #include "ocslam/core/recording.h"
 #include "ocslam/core/types.h"
 #include "ocslam/estimators/slam_state.h"
-#include "ocslam/core/measurement_model.h"
 
 namespace ocslam::association {
 
@@ -170,8 +170,26 @@ class DataAssociator {
   /// Extends the joint factorisation by (obs, slot) at block `pairs`; false if not positive.
   bool extendJoint(int pairs, int obs, int slot, double d2, double* d2_new);
   MeasCov crossCovariance(int slot_a, int slot_b) const;
+  /// Step 4 of the file comment for the frame's newcomers_ (robot estimate x_R).
   void handleNewcomers(const core::Pose2& x_R, const core::MeasurementModel& model,
                        std::vector<core::Observation>& frame);
+  /// Drops the candidates whose provisional window has passed (clutter); clears seen_this_frame.
+  void expireCandidates();
+  /// newcomer_p_, newcomer_P_: each newcomer's position and measurement-noise covariance.
+  void placeNewcomers(const core::Pose2& x_R, const core::MeasurementModel& model,
+                      const std::vector<core::Observation>& frame);
+  /// Whether newcomer n may be a sighting of candidate c: within candidate_max_distance (if set)
+  /// and d2 (then set) within chi2(2, gate_probability).
+  bool newcomerFits(int n, const Candidate& c, double* d2) const;
+  /// candidate_pairs_: the fitting (newcomer, existing candidate) pairs, by increasing d2.
+  void pairNewcomersWithCandidates();
+  /// Fuses newcomers into candidates along candidate_pairs_, each newcomer and each candidate at
+  /// most once (newcomer_state_); confirms the candidates with enough sightings (marked by
+  /// sightings = -1) and returns whether there were any.
+  bool extendCandidates(std::vector<core::Observation>& frame);
+  /// The newcomers not fused start candidates (after the first `existing` ones), unless another
+  /// newcomer of the frame took their candidate: then they are ambiguous.
+  void startCandidates(int existing, std::vector<core::Observation>& frame);
   void confirm(core::Observation& obs, int index);
   double threshold(int dof) const;
 

@@ -10,6 +10,7 @@
 #include <string>
 
 #include "ocslam/batch/factors.h"
+#include "ocslam/batch/map_continuation.h"
 #include "ocslam/core/angles.h"
 
 namespace ocslam::batch {
@@ -240,21 +241,15 @@ void IsamLike::fullSolve() {
   so.gradient_tolerance = 1e-12;
   so.parameter_tolerance = 1e-12;
   so.logging_type = ceres::SILENT;
-  // Continuation on the stiff lateral sigma, as the batch MAP (map_problem.cpp): the incremental
-  // steps move poses sideways, which a 1e-6 m lateral sigma makes a ~1e10 initial cost; solving
-  // first with a soft sigma and tightening it by lateral_sigma_step reaches the optimum quickly.
-  std::vector<double> schedule;
-  if (g.any_degenerate)
-    for (double sigma = isam_.lateral_sigma_start; sigma > isam_.lateral_sigma;
-         sigma /= isam_.lateral_sigma_step)
-      schedule.push_back(sigma);
-  schedule.push_back(isam_.lateral_sigma);
-  ceres::Solver::Summary summary;
-  for (double sigma : schedule) {
-    g.stiff_sigma = sigma;
-    ceres::Solve(so, g.problem.get(), &summary);
-    if (!summary.IsSolutionUsable()) break;
-  }
+  // Continuation on the stiff lateral sigma, as the batch MAP (map_continuation.h): the
+  // incremental steps move poses sideways, which a 1e-6 m lateral sigma makes a ~1e10 initial
+  // cost; solving first with a soft sigma and tightening it by lateral_sigma_step reaches the
+  // optimum quickly. Between re-solves the factors hold the final sigma again.
+  const ceres::Solver::Summary summary =
+      solveContinuation(so, g.problem.get(),
+                        lateralSigmaSchedule(g.any_degenerate, isam_.lateral_sigma_start,
+                                             isam_.lateral_sigma_step, isam_.lateral_sigma),
+                        &g.stiff_sigma);
   g.stiff_sigma = isam_.lateral_sigma;
   if (summary.termination_type != ceres::CONVERGENCE) ++isam_counters_.unconverged_solves;
   const double t1 = threadCpu();

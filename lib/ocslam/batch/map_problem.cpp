@@ -13,6 +13,7 @@
 #include <utility>
 
 #include "ocslam/batch/factors.h"
+#include "ocslam/batch/map_continuation.h"
 #include "ocslam/core/angles.h"
 #include "ocslam/models/range_bearing_model.h"
 
@@ -52,6 +53,256 @@ class ProgressCallback final : public ceres::IterationCallback {
   const std::function<void(const IterationInfo&)>& f_;
 };
 
+/// Throws std::invalid_argument unless `guess` has one usable pose per step of `rec`.
+void checkGuess(const core::Recording& rec, const MapInitialGuess& guess) {
+  const std::size_t n = rec.steps.size();
+  if (guess.poses.size() != n)
+    throw std::invalid_argument("batch MAP: the initial guess has " +
+                                std::to_string(guess.poses.size()) + " poses for " +
+                                std::to_string(n) + " steps");
+  if (const std::string problem = initialGuessProblem(guess); !problem.empty())
+    throw std::invalid_argument("batch MAP: unusable initial guess: " + problem);
+}
+
+/// The variables of the problem: poses in one array of 3n (stable addresses), landmarks in a map
+/// (stable nodes).
+struct MapVariables {
+  std::vector<double> poses;
+  std::map<int, Eigen::Vector2d> landmarks;
+  double* pose(std::size_t k) { return &poses[3 * k]; }
+  std::size_t poseCount() const { return poses.size() / 3; }
+};
+
+/// The poses from the guess (heading wrapped), every observed landmark from the guess or, failing
+/// that, from its first sighting at the guess pose.
+MapVariables initialVariables(const core::Recording& rec, const MapInitialGuess& guess) {
+  const std::size_t n = rec.steps.size();
+  MapVariables vars;
+  vars.poses.resize(3 * n);
+  for (std::size_t k = 0; k < n; ++k) {
+    Eigen::Map<Eigen::Vector3d> x(vars.pose(k));
+    x = guess.poses[k];
+    vars.poses[3 * k + 2] = core::wrapAngle(vars.poses[3 * k + 2]);
+  }
+  for (std::size_t k = 0; k < n; ++k)
+    for (const core::Observation& obs : rec.steps[k].observations) {
+      if (obs.landmark_id < 0 || vars.landmarks.count(obs.landmark_id)) continue;
+      const auto it = guess.landmarks.find(obs.landmark_id);
+      vars.landmarks[obs.landmark_id] = it != guess.landmarks.end()
+                                            ? it->second
+                                            : rec.measurement->inverse(guess.poses[k], obs.z);
+    }
+  return vars;
+}
+
+/// Every pose (on `pose_manifold`), then every landmark, as parameter blocks of `problem`.
+void addVariables(MapVariables* vars, ceres::Manifold* pose_manifold, ceres::Problem* problem) {
+  for (std::size_t k = 0; k < vars->poseCount(); ++k)
+    problem->AddParameterBlock(vars->pose(k), 3, pose_manifold);
+  for (auto& [id, p] : vars->landmarks) problem->AddParameterBlock(p.data(), 2);
+}
+
+/// The gauge. The graph is invariant to a rigid motion of everything; START's prior fixes it, or,
+/// when that prior is tiny (the Victoria Park graph's 1e-5) or absent, pose 0 is held constant at
+/// START, which fixes the same gauge without a near-singular prior. True when pose 0 is held.
+bool fixGauge(const core::Recording& rec, const MapOptions& options, MapVariables* vars,
+              ceres::Problem* problem) {
+  const bool fix_first =
+      options.gauge == Gauge::kFixFirstPose ||
+      (options.gauge == Gauge::kAuto && startIsTiny(rec, options.tiny_start_sigma));
+  if (fix_first) {
+    Eigen::Map<Eigen::Vector3d> x0(vars->pose(0));
+    x0 = rec.start;
+    x0(2) = core::wrapAngle(x0(2));
+    problem->SetParameterBlockConstant(vars->pose(0));
+  } else {
+    problem->AddResidualBlock(new ceres::AutoDiffCostFunction<StartPrior, 3, 3>(new StartPrior(
+                                  rec.start, sqrtInformation<3>(rec.start_cov, "START"))),
+                              nullptr, vars->pose(0));
+  }
+  return fix_first;
+}
+
+/// Odometry: step k's control moves pose k to pose k + 1; the last step's is never applied. The
+/// factors read the stage's stiff sigma from *stiff_sigma. True when any factor has a degenerate
+/// direction (then the solve needs the continuation).
+bool addOdometryFactors(const core::Recording& rec, const MapOptions& options,
+                        const double* stiff_sigma, MapVariables* vars, ceres::Problem* problem,
+                        MapSummary* summary) {
+  bool any_degenerate = false;
+  for (std::size_t k = 0; k + 1 < rec.steps.size(); ++k) {
+    const core::Step& s = rec.steps[k];
+    const double dt = rec.steps[k + 1].t - s.t;
+    auto* factor =
+        makeOdometryFactor(*rec.motion, s.control, s.Q, dt, options.lateral_sigma, stiff_sigma,
+                           "batch MAP: odometry covariance of step " + std::to_string(k));
+    any_degenerate = any_degenerate || factor->degenerate();
+    problem->AddResidualBlock(new ceres::AutoDiffCostFunction<OdometryFactor, 3, 3, 3>(factor),
+                              nullptr, vars->pose(k), vars->pose(k + 1));
+    ++summary->odometry_factors;
+  }
+  return any_degenerate;
+}
+
+/// One factor per observation with a known correspondence (`loss` may be null).
+void addMeasurementFactors(const core::Recording& rec, MeasurementKind kind,
+                           ceres::LossFunction* loss, MapVariables* vars, ceres::Problem* problem,
+                           MapSummary* summary) {
+  for (std::size_t k = 0; k < rec.steps.size(); ++k)
+    for (const core::Observation& obs : rec.steps[k].observations) {
+      if (obs.landmark_id < 0) {
+        ++summary->observations_without_id;
+        continue;
+      }
+      if (obs.z.size() != 2 || obs.R.rows() != 2 || obs.R.cols() != 2)
+        throw std::invalid_argument("batch MAP: observation is not 2-D");
+      const Eigen::Vector2d z = obs.z;
+      const Eigen::Matrix2d W = sqrtInformation<2>(Eigen::Matrix2d(obs.R), "measurement");
+      ceres::CostFunction* cost =
+          kind == MeasurementKind::kRangeBearing
+              ? static_cast<ceres::CostFunction*>(
+                    new ceres::AutoDiffCostFunction<RangeBearingFactor, 2, 3, 2>(
+                        new RangeBearingFactor(z, W)))
+              : new ceres::AutoDiffCostFunction<CartesianFactor, 2, 3, 2>(
+                    new CartesianFactor(z, W));
+      problem->AddResidualBlock(cost, loss, vars->pose(k),
+                                vars->landmarks.at(obs.landmark_id).data());
+      ++summary->measurement_factors;
+    }
+}
+
+/// A prior for every observed KNOWN landmark.
+void addKnownPriors(const core::Recording& rec, MapVariables* vars, ceres::Problem* problem,
+                    MapSummary* summary) {
+  for (auto& [id, p] : vars->landmarks) {
+    const auto it = rec.known.find(id);
+    if (it == rec.known.end()) continue;
+    if (!(it->second.sigma > 0.0))
+      throw std::invalid_argument("batch MAP: KNOWN landmark " + std::to_string(id) +
+                                  " has a non-positive sigma");
+    problem->AddResidualBlock(new ceres::AutoDiffCostFunction<KnownLandmarkPrior, 2, 2>(
+                                  new KnownLandmarkPrior(it->second.p, it->second.sigma)),
+                              nullptr, p.data());
+    ++summary->known_priors;
+  }
+}
+
+/// Levenberg-Marquardt with the chosen sparse solver (`progress` may be null). Throws
+/// std::runtime_error if Ceres rejects the options.
+ceres::Solver::Options solverOptions(const MapOptions& options, MapVariables* vars,
+                                     ceres::IterationCallback* progress) {
+  ceres::Solver::Options so;
+  so.minimizer_type = ceres::TRUST_REGION;
+  so.trust_region_strategy_type = ceres::LEVENBERG_MARQUARDT;
+  so.sparse_linear_algebra_library_type = ceres::SUITE_SPARSE;
+  so.max_num_iterations = options.max_iterations;
+  so.num_threads = options.num_threads;
+  so.function_tolerance = options.function_tolerance;
+  so.gradient_tolerance = options.gradient_tolerance;
+  so.parameter_tolerance = options.parameter_tolerance;
+  so.minimizer_progress_to_stdout = false;
+  so.logging_type = ceres::SILENT;
+  if (options.solver == LinearSolver::kSparseSchur) {
+    // Landmarks only touch poses, so they form an independent set: eliminate them first.
+    so.linear_solver_type = ceres::SPARSE_SCHUR;
+    auto ordering = std::make_shared<ceres::ParameterBlockOrdering>();
+    for (auto& [id, p] : vars->landmarks) ordering->AddElementToGroup(p.data(), 0);
+    for (std::size_t k = 0; k < vars->poseCount(); ++k)
+      ordering->AddElementToGroup(vars->pose(k), 1);
+    so.linear_solver_ordering = ordering;
+  } else {
+    so.linear_solver_type = ceres::SPARSE_NORMAL_CHOLESKY;
+  }
+  if (progress) so.callbacks.push_back(progress);
+  std::string why;
+  if (!so.IsValid(&why)) throw std::runtime_error("batch MAP: invalid Ceres options: " + why);
+  return so;
+}
+
+/// The solve, in continuation stages on the stiff sigma (map_continuation.h). Started from a
+/// filter's poses, which move sideways, a 1e-6 m lateral sigma makes the initial cost ~1e10 and
+/// Levenberg-Marquardt crawls along the curved constraint (a few mrad of heading per step;
+/// hundreds of iterations); from a soft sigma tightened by lateral_sigma_step per stage it
+/// reaches the same optimum in a few iterations per stage. Models without a degenerate direction
+/// (relative-pose odometry) need one stage only. Fills the solve's part of `summary`.
+void solveStages(const MapOptions& options, bool any_degenerate, const ceres::Solver::Options& so,
+                 ProgressCallback* progress, double* stiff_sigma, ceres::Problem* problem,
+                 MapSummary* summary) {
+  const std::vector<double> schedule =
+      lateralSigmaSchedule(any_degenerate, options.lateral_sigma_start, options.lateral_sigma_step,
+                           options.lateral_sigma);
+  // The initial cost is that of the final (stiffest) problem at the initial guess.
+  problem->Evaluate(ceres::Problem::EvaluateOptions(), &summary->initial_cost, nullptr, nullptr,
+                    nullptr);
+  ContinuationHooks hooks;
+  if (progress)
+    hooks.before_stage = [progress](std::size_t stage, double sigma) {
+      progress->setStage(static_cast<int>(stage), sigma);
+    };
+  hooks.after_stage = [summary](std::size_t, double sigma, const ceres::Solver::Summary& cs) {
+    summary->stages.push_back({sigma, cs.num_successful_steps + cs.num_unsuccessful_steps,
+                               cs.initial_cost, cs.final_cost, cs.total_time_in_seconds,
+                               cs.BriefReport()});
+    summary->iterations += summary->stages.back().iterations;
+    summary->solver_time_s += cs.total_time_in_seconds;
+  };
+  const ceres::Solver::Summary cs = solveContinuation(so, problem, schedule, stiff_sigma, hooks);
+  summary->brief_report = cs.BriefReport();
+  summary->full_report = cs.FullReport();
+  summary->usable = cs.IsSolutionUsable();
+  summary->converged = cs.termination_type == ceres::CONVERGENCE;
+  summary->final_cost = cs.final_cost;
+  summary->residuals = cs.num_residuals_reduced;
+  summary->free_variables = cs.num_effective_parameters_reduced;
+}
+
+/// The solution's poses (heading wrapped) and landmarks.
+void extractSolution(const core::Recording& rec, const MapVariables& vars, MapResult* result) {
+  const std::size_t n = rec.steps.size();
+  result->poses.resize(n);
+  for (std::size_t k = 0; k < n; ++k) {
+    result->poses[k].t = rec.steps[k].t;
+    result->poses[k].x = Eigen::Map<const Eigen::Vector3d>(&vars.poses[3 * k]);
+    result->poses[k].x(2) = core::wrapAngle(result->poses[k].x(2));
+  }
+  result->landmarks = vars.landmarks;
+}
+
+/// Marginals of every variable's own block. ceres::Covariance returns row-major blocks that are
+/// symmetric only to rounding: read them row-major and symmetrise (the reference file stores the
+/// upper triangle). A constant pose (pose 0 when `first_fixed`) has zero covariance.
+void computeMarginals(const MapOptions& options, bool first_fixed, MapVariables* vars,
+                      ceres::Problem* problem, MapResult* result) {
+  const Clock::time_point tc = Clock::now();
+  const std::size_t n = vars->poseCount();
+  ceres::Covariance::Options co;
+  co.algorithm_type = ceres::SPARSE_QR;
+  co.sparse_linear_algebra_library_type = ceres::SUITE_SPARSE;
+  co.num_threads = options.num_threads;
+  co.apply_loss_function = true;
+  ceres::Covariance covariance(co);
+  std::vector<std::pair<const double*, const double*>> blocks;
+  for (std::size_t k = first_fixed ? 1 : 0; k < n; ++k)
+    blocks.emplace_back(vars->pose(k), vars->pose(k));
+  for (const auto& [id, p] : vars->landmarks) blocks.emplace_back(p.data(), p.data());
+  if (!covariance.Compute(blocks, problem))
+    throw std::runtime_error("batch MAP: ceres::Covariance failed (rank-deficient problem?)");
+  using RowMajor3 = Eigen::Matrix<double, 3, 3, Eigen::RowMajor>;
+  using RowMajor2 = Eigen::Matrix<double, 2, 2, Eigen::RowMajor>;
+  result->pose_covariances.assign(n, Eigen::Matrix3d::Zero());
+  for (std::size_t k = first_fixed ? 1 : 0; k < n; ++k) {
+    RowMajor3 C;
+    covariance.GetCovarianceBlockInTangentSpace(vars->pose(k), vars->pose(k), C.data());
+    result->pose_covariances[k] = 0.5 * (C + C.transpose());
+  }
+  for (const auto& [id, p] : vars->landmarks) {
+    RowMajor2 C;
+    covariance.GetCovarianceBlock(p.data(), p.data(), C.data());
+    result->landmark_covariances[id] = 0.5 * (C + C.transpose());
+  }
+  result->has_covariance = true;
+  result->summary.covariance_time_s = secondsSince(tc);
+}
 
 }  // namespace
 
@@ -120,37 +371,14 @@ MapResult solveMap(const core::Recording& rec, const MapInitialGuess& guess,
                    const MapOptions& options) {
   validateMapProblem(rec, options);
   const MeasurementKind kind = measurementKind(rec);
-  const std::size_t n = rec.steps.size();
-  if (guess.poses.size() != n)
-    throw std::invalid_argument("batch MAP: the initial guess has " +
-                                std::to_string(guess.poses.size()) + " poses for " +
-                                std::to_string(n) + " steps");
-  if (const std::string problem = initialGuessProblem(guess); !problem.empty())
-    throw std::invalid_argument("batch MAP: unusable initial guess: " + problem);
+  checkGuess(rec, guess);
 
   MapResult result;
   result.source = rec.source;
   MapSummary& summary = result.summary;
   summary.solver = linearSolverName(options.solver);
   summary.init = "given";
-
-  // Variables. Poses in one array of 3n (stable addresses); landmarks in a map (stable nodes),
-  // initialised from the guess or, failing that, from their first sighting at the guess pose.
-  std::vector<double> poses(3 * n);
-  for (std::size_t k = 0; k < n; ++k) {
-    Eigen::Map<Eigen::Vector3d> x(&poses[3 * k]);
-    x = guess.poses[k];
-    poses[3 * k + 2] = core::wrapAngle(poses[3 * k + 2]);
-  }
-  std::map<int, Eigen::Vector2d> landmarks;
-  for (std::size_t k = 0; k < n; ++k)
-    for (const core::Observation& obs : rec.steps[k].observations) {
-      if (obs.landmark_id < 0 || landmarks.count(obs.landmark_id)) continue;
-      const auto it = guess.landmarks.find(obs.landmark_id);
-      landmarks[obs.landmark_id] = it != guess.landmarks.end()
-                                       ? it->second
-                                       : rec.measurement->inverse(guess.poses[k], obs.z);
-    }
+  MapVariables vars = initialVariables(rec, guess);
 
   // The manifold and the loss (if any) are shared by many blocks and outlive the problem.
   PlanarPoseManifold pose_manifold;
@@ -160,184 +388,22 @@ MapResult solveMap(const core::Recording& rec, const MapInitialGuess& guess,
   problem_options.manifold_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
   problem_options.loss_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
   ceres::Problem problem(problem_options);
-  for (std::size_t k = 0; k < n; ++k) problem.AddParameterBlock(&poses[3 * k], 3, &pose_manifold);
-  for (auto& [id, p] : landmarks) problem.AddParameterBlock(p.data(), 2);
+  addVariables(&vars, &pose_manifold, &problem);
+  summary.first_pose_fixed = fixGauge(rec, options, &vars, &problem);
+  double stiff_sigma = options.lateral_sigma;  // the current stage's (solveStages sets it)
+  const bool any_degenerate =
+      addOdometryFactors(rec, options, &stiff_sigma, &vars, &problem, &summary);
+  addMeasurementFactors(rec, kind, loss.get(), &vars, &problem, &summary);
+  addKnownPriors(rec, &vars, &problem, &summary);
 
-  // Gauge. The graph is invariant to a rigid motion of everything; START's prior fixes it, or,
-  // when that prior is tiny (the Victoria Park graph's 1e-5) or absent, pose 0 is held
-  // constant at START, which fixes the same gauge without a near-singular prior.
-  const bool fix_first =
-      options.gauge == Gauge::kFixFirstPose ||
-      (options.gauge == Gauge::kAuto && startIsTiny(rec, options.tiny_start_sigma));
-  summary.first_pose_fixed = fix_first;
-  if (fix_first) {
-    Eigen::Map<Eigen::Vector3d> x0(&poses[0]);
-    x0 = rec.start;
-    x0(2) = core::wrapAngle(x0(2));
-    problem.SetParameterBlockConstant(&poses[0]);
-  } else {
-    problem.AddResidualBlock(new ceres::AutoDiffCostFunction<StartPrior, 3, 3>(new StartPrior(
-                                 rec.start, sqrtInformation<3>(rec.start_cov, "START"))),
-                             nullptr, &poses[0]);
-  }
-
-  // Odometry: step k's control moves pose k to pose k + 1; the last step's is never applied.
-  double stiff_sigma = options.lateral_sigma;  // the current stage's (see the continuation below)
-  bool any_degenerate = false;
-  for (std::size_t k = 0; k + 1 < n; ++k) {
-    const core::Step& s = rec.steps[k];
-    const double dt = rec.steps[k + 1].t - s.t;
-    auto* factor =
-        makeOdometryFactor(*rec.motion, s.control, s.Q, dt, options.lateral_sigma, &stiff_sigma,
-                           "batch MAP: odometry covariance of step " + std::to_string(k));
-    any_degenerate = any_degenerate || factor->degenerate();
-    problem.AddResidualBlock(new ceres::AutoDiffCostFunction<OdometryFactor, 3, 3, 3>(factor),
-                             nullptr, &poses[3 * k], &poses[3 * (k + 1)]);
-    ++summary.odometry_factors;
-  }
-
-  // Observations with known correspondence.
-  for (std::size_t k = 0; k < n; ++k)
-    for (const core::Observation& obs : rec.steps[k].observations) {
-      if (obs.landmark_id < 0) {
-        ++summary.observations_without_id;
-        continue;
-      }
-      if (obs.z.size() != 2 || obs.R.rows() != 2 || obs.R.cols() != 2)
-        throw std::invalid_argument("batch MAP: observation is not 2-D");
-      const Eigen::Vector2d z = obs.z;
-      const Eigen::Matrix2d W = sqrtInformation<2>(Eigen::Matrix2d(obs.R), "measurement");
-      ceres::CostFunction* cost =
-          kind == MeasurementKind::kRangeBearing
-              ? static_cast<ceres::CostFunction*>(
-                    new ceres::AutoDiffCostFunction<RangeBearingFactor, 2, 3, 2>(
-                        new RangeBearingFactor(z, W)))
-              : new ceres::AutoDiffCostFunction<CartesianFactor, 2, 3, 2>(
-                    new CartesianFactor(z, W));
-      problem.AddResidualBlock(cost, loss.get(), &poses[3 * k],
-                               landmarks.at(obs.landmark_id).data());
-      ++summary.measurement_factors;
-    }
-
-  for (auto& [id, p] : landmarks) {
-    const auto it = rec.known.find(id);
-    if (it == rec.known.end()) continue;
-    if (!(it->second.sigma > 0.0))
-      throw std::invalid_argument("batch MAP: KNOWN landmark " + std::to_string(id) +
-                                  " has a non-positive sigma");
-    problem.AddResidualBlock(new ceres::AutoDiffCostFunction<KnownLandmarkPrior, 2, 2>(
-                                 new KnownLandmarkPrior(it->second.p, it->second.sigma)),
-                             nullptr, p.data());
-    ++summary.known_priors;
-  }
-
-  // Solver.
-  ceres::Solver::Options so;
-  so.minimizer_type = ceres::TRUST_REGION;
-  so.trust_region_strategy_type = ceres::LEVENBERG_MARQUARDT;
-  so.sparse_linear_algebra_library_type = ceres::SUITE_SPARSE;
-  so.max_num_iterations = options.max_iterations;
-  so.num_threads = options.num_threads;
-  so.function_tolerance = options.function_tolerance;
-  so.gradient_tolerance = options.gradient_tolerance;
-  so.parameter_tolerance = options.parameter_tolerance;
-  so.minimizer_progress_to_stdout = false;
-  so.logging_type = ceres::SILENT;
-  if (options.solver == LinearSolver::kSparseSchur) {
-    // Landmarks only touch poses, so they form an independent set: eliminate them first.
-    so.linear_solver_type = ceres::SPARSE_SCHUR;
-    auto ordering = std::make_shared<ceres::ParameterBlockOrdering>();
-    for (auto& [id, p] : landmarks) ordering->AddElementToGroup(p.data(), 0);
-    for (std::size_t k = 0; k < n; ++k) ordering->AddElementToGroup(&poses[3 * k], 1);
-    so.linear_solver_ordering = ordering;
-  } else {
-    so.linear_solver_type = ceres::SPARSE_NORMAL_CHOLESKY;
-  }
   std::unique_ptr<ProgressCallback> progress;
-  if (options.on_iteration) {
-    progress = std::make_unique<ProgressCallback>(options.on_iteration);
-    so.callbacks.push_back(progress.get());
-  }
-  std::string why;
-  if (!so.IsValid(&why)) throw std::runtime_error("batch MAP: invalid Ceres options: " + why);
+  if (options.on_iteration) progress = std::make_unique<ProgressCallback>(options.on_iteration);
+  const ceres::Solver::Options so = solverOptions(options, &vars, progress.get());
+  solveStages(options, any_degenerate, so, progress.get(), &stiff_sigma, &problem, &summary);
 
-  // Continuation on the stiff sigma. Started from a filter's poses, which move sideways, a
-  // 1e-6 m lateral sigma makes the initial cost ~1e10 and Levenberg-Marquardt crawls along the
-  // curved constraint (a few mrad of heading per step; hundreds of iterations). Solving first
-  // with a soft lateral sigma and tightening it by lateral_sigma_step per stage reaches the same
-  // optimum in a few iterations per stage. Models without a degenerate direction (relative-pose
-  // odometry) need one stage only.
-  std::vector<double> schedule;
-  if (any_degenerate)
-    for (double sigma = options.lateral_sigma_start; sigma > options.lateral_sigma;
-         sigma /= options.lateral_sigma_step)
-      schedule.push_back(sigma);
-  schedule.push_back(options.lateral_sigma);
-
-  // The initial cost is that of the final (stiffest) problem at the initial guess.
-  problem.Evaluate(ceres::Problem::EvaluateOptions(), &summary.initial_cost, nullptr, nullptr,
-                   nullptr);
-  ceres::Solver::Summary cs;
-  for (std::size_t stage = 0; stage < schedule.size(); ++stage) {
-    stiff_sigma = schedule[stage];
-    if (progress) progress->setStage(static_cast<int>(stage), stiff_sigma);
-    ceres::Solve(so, &problem, &cs);
-    summary.stages.push_back({stiff_sigma, cs.num_successful_steps + cs.num_unsuccessful_steps,
-                              cs.initial_cost, cs.final_cost, cs.total_time_in_seconds,
-                              cs.BriefReport()});
-    summary.iterations += summary.stages.back().iterations;
-    summary.solver_time_s += cs.total_time_in_seconds;
-    if (!cs.IsSolutionUsable()) break;
-  }
-  summary.brief_report = cs.BriefReport();
-  summary.full_report = cs.FullReport();
-  summary.usable = cs.IsSolutionUsable();
-  summary.converged = cs.termination_type == ceres::CONVERGENCE;
-  summary.final_cost = cs.final_cost;
-  summary.residuals = cs.num_residuals_reduced;
-  summary.free_variables = cs.num_effective_parameters_reduced;
-
-  result.poses.resize(n);
-  for (std::size_t k = 0; k < n; ++k) {
-    result.poses[k].t = rec.steps[k].t;
-    result.poses[k].x = Eigen::Map<const Eigen::Vector3d>(&poses[3 * k]);
-    result.poses[k].x(2) = core::wrapAngle(result.poses[k].x(2));
-  }
-  result.landmarks = landmarks;
-
-  if (options.compute_covariance && summary.usable) {
-    // Marginals of every variable's own block. ceres::Covariance returns row-major blocks that
-    // are symmetric only to rounding: read them row-major and symmetrise (the reference file
-    // stores the upper triangle). A constant pose has zero covariance.
-    const Clock::time_point tc = Clock::now();
-    ceres::Covariance::Options co;
-    co.algorithm_type = ceres::SPARSE_QR;
-    co.sparse_linear_algebra_library_type = ceres::SUITE_SPARSE;
-    co.num_threads = options.num_threads;
-    co.apply_loss_function = true;
-    ceres::Covariance covariance(co);
-    std::vector<std::pair<const double*, const double*>> blocks;
-    for (std::size_t k = fix_first ? 1 : 0; k < n; ++k)
-      blocks.emplace_back(&poses[3 * k], &poses[3 * k]);
-    for (const auto& [id, p] : landmarks) blocks.emplace_back(p.data(), p.data());
-    if (!covariance.Compute(blocks, &problem))
-      throw std::runtime_error("batch MAP: ceres::Covariance failed (rank-deficient problem?)");
-    using RowMajor3 = Eigen::Matrix<double, 3, 3, Eigen::RowMajor>;
-    using RowMajor2 = Eigen::Matrix<double, 2, 2, Eigen::RowMajor>;
-    result.pose_covariances.assign(n, Eigen::Matrix3d::Zero());
-    for (std::size_t k = fix_first ? 1 : 0; k < n; ++k) {
-      RowMajor3 C;
-      covariance.GetCovarianceBlockInTangentSpace(&poses[3 * k], &poses[3 * k], C.data());
-      result.pose_covariances[k] = 0.5 * (C + C.transpose());
-    }
-    for (const auto& [id, p] : landmarks) {
-      RowMajor2 C;
-      covariance.GetCovarianceBlock(p.data(), p.data(), C.data());
-      result.landmark_covariances[id] = 0.5 * (C + C.transpose());
-    }
-    result.has_covariance = true;
-    summary.covariance_time_s = secondsSince(tc);
-  }
+  extractSolution(rec, vars, &result);
+  if (options.compute_covariance && summary.usable)
+    computeMarginals(options, summary.first_pose_fixed, &vars, &problem, &result);
   return result;
 }
 

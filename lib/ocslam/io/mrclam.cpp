@@ -40,7 +40,8 @@ struct ViconRow {
 
 /// Line to blame when a file ends without a data row: the line after the last one read.
 [[noreturn]] void failNoRows(const LineReader& in, const std::string& what) {
-  throw core::InputError(in.path(), in.lineNumber() + 1, "expected " + what + ", found end of file");
+  throw core::InputError(in.path(), in.lineNumber() + 1,
+                         "expected " + what + ", found end of file");
 }
 
 /// Fails unless `t` does not go back in time; true when it repeats the previous time.
@@ -192,7 +193,9 @@ class ViconInterpolator {
 };
 
 void checkOptions(const std::string& dir, const MrclamOptions& o) {
-  auto bad = [&](const std::string& what) { throw core::InputError(dir, 0, "invalid option: " + what); };
+  auto bad = [&](const std::string& what) {
+    throw core::InputError(dir, 0, "invalid option: " + what);
+  };
   if (o.robot < 1 || o.robot > kRobotCount) bad("robot must be 1..5");
   if (o.max_poses == 0 || o.max_poses < -1) bad("max_poses must be positive or -1 (all)");
   if (!(o.max_pose_gap >= 0.0)) bad("max_pose_gap must be >= 0");
@@ -253,6 +256,108 @@ class StepSequence {
   std::string path_;
 };
 
+/// The observation of one sighting, with noise R.
+core::Observation observationOf(const Sighting& s, const MeasCov& R) {
+  core::Observation obs;
+  obs.landmark_id = s.subject;
+  obs.z = MeasVec(2);
+  obs.z << s.range, s.bearing;
+  obs.R = R;
+  obs.line = s.line;
+  return obs;
+}
+
+/// Merges the odometry rows and the sighting times into one time-ordered pose sequence: a pose at
+/// every row time and one at every sighting time between rows (holding the row's v, w), every
+/// sighting attached to the pose of its time. Sightings outside the odometry's time span are
+/// dropped and counted.
+std::vector<core::Step> buildSteps(const std::vector<OdometryRow>& odometry,
+                                   const std::vector<Sighting>& sightings,
+                                   const MrclamOptions& options, const std::string& odometry_path,
+                                   MrclamReport* report) {
+  const double t_first = odometry.front().t, t_last = odometry.back().t;
+  std::size_t m = 0;
+  while (m < sightings.size() && sightings[m].t < t_first) ++m;
+  report->outside_odometry_dropped = static_cast<int>(m);
+  for (const Sighting& s : sightings)
+    if (s.t > t_last) ++report->outside_odometry_dropped;
+
+  MeasCov R(2, 2);
+  R << options.sigma_range * options.sigma_range, 0, 0,
+      options.sigma_bearing * options.sigma_bearing;
+  std::vector<core::Step> steps;
+  StepSequence sequence(&steps, options, report, odometry_path);
+  ControlVec held(2);
+  std::size_t i = 0;
+  while (true) {
+    const bool have_odometry = i < odometry.size();
+    const bool have_sighting = m < sightings.size() && sightings[m].t <= t_last;
+    if (!have_odometry && !have_sighting) break;
+    double t;
+    bool inserted = false;
+    if (have_odometry && (!have_sighting || odometry[i].t <= sightings[m].t)) {
+      t = odometry[i].t;
+      held << odometry[i].v, odometry[i].w;
+      ++i;
+    } else {
+      t = sightings[m].t;  // between rows: a pose of its own, holding the current row's v, w
+      inserted = true;
+    }
+    if (!sequence.add(t, held)) break;
+    if (inserted) ++report->measurement_poses_inserted;
+    for (; m < sightings.size() && sightings[m].t == t; ++m)
+      steps.back().observations.push_back(observationOf(sightings[m], R));
+    if (sequence.full()) break;
+  }
+  return steps;
+}
+
+/// Odometry noise: white noise of density q over each step's interval dt, Q = q / dt.
+void setOdometryNoise(const MrclamOptions& options, const std::string& odometry_path,
+                      std::vector<core::Step>* steps) {
+  for (std::size_t k = 0; k < steps->size(); ++k) {
+    core::Step& step = (*steps)[k];
+    double dt = 1.0;
+    if (k + 1 < steps->size())
+      dt = (*steps)[k + 1].t - step.t;
+    else if (k > 0)
+      dt = step.t - (*steps)[k - 1].t;  // the last control is never applied
+    step.Q = ControlCov::Zero(2, 2);
+    step.Q(0, 0) = options.velocity_noise_density / dt;
+    step.Q(1, 1) = options.turn_rate_noise_density / dt;
+    // Hostile times (1e-308 apart, or 1e308 apart) would give an infinite or zero noise.
+    const double lo = std::min(step.Q(0, 0), step.Q(1, 1)),
+                 hi = std::max(step.Q(0, 0), step.Q(1, 1));
+    if (!std::isfinite(dt) || !(lo >= DBL_MIN) || !std::isfinite(hi))
+      throw core::InputError(
+          odometry_path, 0,
+          "the poses at t = " + std::to_string(step.t) + " are " + std::to_string(dt) +
+              " s from the next: the odometry noise q/dt is out of range (expected "
+              "pose times a representable, non-vanishing interval apart)");
+  }
+}
+
+/// The Vicon track of `truth_path` interpolated at every step time into rec->truth; START is its
+/// pose at the first step.
+void attachTruth(const std::string& truth_path, core::Recording* rec, MrclamReport* report) {
+  const std::vector<ViconRow> vicon = readVicon(truth_path);
+  report->has_truth = true;
+  report->truth_rows = static_cast<int>(vicon.size());
+  ViconInterpolator track(vicon);
+  rec->truth.reserve(rec->steps.size());
+  for (const core::Step& step : rec->steps) {
+    bool clamped = false;
+    int line = 0;
+    rec->truth.push_back(track.at(step.t, &clamped, &line));
+    if (!rec->truth.back().allFinite())  // interpolating between huge coordinates overflows
+      throw core::InputError(truth_path, line,
+                             "interpolating the ground truth at t = " + std::to_string(step.t) +
+                                 " overflows (expected coordinates of a plausible size)");
+    if (clamped) ++report->truth_steps_clamped;
+  }
+  rec->start = rec->truth.front();  // the Vicon pose at the first odometry time
+}
+
 }  // namespace
 
 core::Recording loadMrclam(const std::string& dir, const MrclamOptions& options,
@@ -273,89 +378,12 @@ core::Recording loadMrclam(const std::string& dir, const MrclamOptions& options,
   const std::vector<Sighting> sightings =
       readSightings(dir + "/" + robot + "_Measurement.dat", subject_of, &report);
 
-  // Merge odometry rows and sighting times into one time-ordered pose sequence.
-  const double t_first = odometry.front().t, t_last = odometry.back().t;
-  std::size_t m = 0;
-  while (m < sightings.size() && sightings[m].t < t_first) ++m;
-  report.outside_odometry_dropped = static_cast<int>(m);
-  for (const Sighting& s : sightings)
-    if (s.t > t_last) ++report.outside_odometry_dropped;
-
-  MeasCov R(2, 2);
-  R << options.sigma_range * options.sigma_range, 0, 0,
-      options.sigma_bearing * options.sigma_bearing;
-  StepSequence sequence(&rec.steps, options, &report, odometry_path);
-  ControlVec held(2);
-  std::size_t i = 0;
-  while (true) {
-    const bool have_odometry = i < odometry.size();
-    const bool have_sighting = m < sightings.size() && sightings[m].t <= t_last;
-    if (!have_odometry && !have_sighting) break;
-    double t;
-    bool inserted = false;
-    if (have_odometry && (!have_sighting || odometry[i].t <= sightings[m].t)) {
-      t = odometry[i].t;
-      held << odometry[i].v, odometry[i].w;
-      ++i;
-    } else {
-      t = sightings[m].t;  // between rows: a pose of its own, holding the current row's v, w
-      inserted = true;
-    }
-    if (!sequence.add(t, held)) break;
-    if (inserted) ++report.measurement_poses_inserted;
-    for (; m < sightings.size() && sightings[m].t == t; ++m) {
-      core::Observation obs;
-      obs.landmark_id = sightings[m].subject;
-      obs.z = MeasVec(2);
-      obs.z << sightings[m].range, sightings[m].bearing;
-      obs.R = R;
-      obs.line = sightings[m].line;
-      rec.steps.back().observations.push_back(obs);
-    }
-    if (sequence.full()) break;
-  }
-
-  // Odometry noise: white noise of density q over each step's interval dt, Q = q / dt.
-  for (std::size_t k = 0; k < rec.steps.size(); ++k) {
-    double dt = 1.0;
-    if (k + 1 < rec.steps.size())
-      dt = rec.steps[k + 1].t - rec.steps[k].t;
-    else if (k > 0)
-      dt = rec.steps[k].t - rec.steps[k - 1].t;  // the last control is never applied
-    rec.steps[k].Q = ControlCov::Zero(2, 2);
-    rec.steps[k].Q(0, 0) = options.velocity_noise_density / dt;
-    rec.steps[k].Q(1, 1) = options.turn_rate_noise_density / dt;
-    // Hostile times (1e-308 apart, or 1e308 apart) would give an infinite or zero noise.
-    const double lo = std::min(rec.steps[k].Q(0, 0), rec.steps[k].Q(1, 1)),
-                 hi = std::max(rec.steps[k].Q(0, 0), rec.steps[k].Q(1, 1));
-    if (!std::isfinite(dt) || !(lo >= DBL_MIN) || !std::isfinite(hi))
-      throw core::InputError(odometry_path, 0,
-                       "the poses at t = " + std::to_string(rec.steps[k].t) + " are " +
-                           std::to_string(dt) +
-                           " s from the next: the odometry noise q/dt is out of range (expected "
-                           "pose times a representable, non-vanishing interval apart)");
-  }
+  rec.steps = buildSteps(odometry, sightings, options, odometry_path, &report);
+  setOdometryNoise(options, odometry_path, &rec.steps);
   report.landmark_sightings = static_cast<int>(rec.measurementCount());
 
   const std::string truth_path = dir + "/" + robot + "_Groundtruth.dat";
-  if (std::filesystem::exists(truth_path)) {
-    const std::vector<ViconRow> vicon = readVicon(truth_path);
-    report.has_truth = true;
-    report.truth_rows = static_cast<int>(vicon.size());
-    ViconInterpolator track(vicon);
-    rec.truth.reserve(rec.steps.size());
-    for (const core::Step& step : rec.steps) {
-      bool clamped = false;
-      int line = 0;
-      rec.truth.push_back(track.at(step.t, &clamped, &line));
-      if (!rec.truth.back().allFinite())  // interpolating between huge coordinates overflows
-        throw core::InputError(truth_path, line,
-                         "interpolating the ground truth at t = " + std::to_string(step.t) +
-                             " overflows (expected coordinates of a plausible size)");
-      if (clamped) ++report.truth_steps_clamped;
-    }
-    rec.start = rec.truth.front();  // the Vicon pose at the first odometry time
-  }
+  if (std::filesystem::exists(truth_path)) attachTruth(truth_path, &rec, &report);
   rec.start_cov = Eigen::Vector3d(options.start_sigma_xy * options.start_sigma_xy,
                                   options.start_sigma_xy * options.start_sigma_xy,
                                   options.start_sigma_phi * options.start_sigma_phi)
