@@ -319,7 +319,8 @@ ObservabilityRun observabilityRun(const core::Recording& rec, const std::string&
       for (const auto& o : step.observations) ids.push_back(o.landmark_id);
       const core::Step& prev = rec.steps[k - 1];
       const estimators::SlamState posterior = est->state();
-      est->propagate(prev.control, prev.Q, step.t - prev.t, ids);
+      est->setUpcomingLandmarkIds(ids);
+      est->propagate(prev.control, prev.Q, step.t - prev.t);
       points.propagation(static_cast<int>(k) - 1, posterior, est->state().robot(), ids);
     }
     for (const auto& obs : step.observations) {

@@ -10,6 +10,7 @@
 
 #include "ocslam/core/angles.h"
 #include "ocslam/core/input_error.h"
+#include "ocslam/io/line_reader.h"
 #include "ocslam/models/range_bearing_model.h"
 #include "ocslam/models/unicycle_model.h"
 #include "ocslam/sim/simulator.h"
@@ -208,7 +209,9 @@ TEST(CornerLog, AwkwardNumbersRoundTrip) {
   // is the square of a double (as every loaded or simulated one is), so build them that way.
   const auto sq = [](double s) { return s * s; };
   rec.start_cov = Eigen::Vector3d(sq(1e-10), sq(0.1), sq(2.0 / 7.0)).asDiagonal();
-  const std::vector<double> times = {-1e9 / 3.0, 0.1 + 0.2, 1e15 + 0.5};
+  // Awkward, but inside the loader's value ranges (docs/reliability.md): the bounds themselves,
+  // values just inside them, tiny and non-terminating ones.
+  const std::vector<double> times = {-1e9 / 3.0, 0.1 + 0.2, io::kMaxTime};
   for (double t : times) {
     core::Step step;
     step.t = t;
@@ -218,17 +221,55 @@ TEST(CornerLog, AwkwardNumbersRoundTrip) {
     core::Observation obs;
     obs.landmark_id = 2147483647;
     obs.z.resize(2);
-    obs.z << 1e-10, -core::kPi + 1e-15;
+    obs.z << std::nextafter(io::kMinRange, 1.0), -core::kPi + 1e-15;
     obs.R = Eigen::Vector2d(sq(3.0), sq(std::exp(1.0))).asDiagonal();
     step.observations.push_back(obs);
     rec.steps.push_back(step);
-    rec.truth.push_back(core::Pose2(t, 1.0 / 7.0, -2.0));
+    rec.truth.push_back(core::Pose2(t / 1e4, 1.0 / 7.0, -2.0));
   }
-  rec.known[0] = {Eigen::Vector2d(1e300, -1e-7), 1.0 / 9.0};
+  rec.known[0] = {Eigen::Vector2d(-io::kMaxCoordinate, -1e-7), 1.0 / 9.0};
   rec.truth_landmarks[0] = Eigen::Vector2d(0.1, 0.7);
   TempDir dir;
   io::writeCornerLog(rec, dir / "awkward.clog");
   expectSameNumbers(rec, io::loadCornerLog(dir / "awkward.clog"));
+}
+
+TEST(CornerLog, TheWriterRefusesWhatTheLoaderWouldReject) {
+  const auto base = [] {
+    core::Recording rec;
+    rec.motion = std::make_shared<models::UnicycleModel>();
+    rec.measurement = std::make_shared<models::RangeBearingModel>();
+    rec.start_cov = Eigen::Vector3d(0.01, 0.01, 0.01).asDiagonal();
+    core::Step step;
+    step.control = ControlVec::Zero(2);
+    step.Q = Eigen::Vector2d(0.01, 0.01).asDiagonal();
+    core::Observation obs;
+    obs.landmark_id = 1;
+    obs.z = MeasVec::Constant(2, 1.0);
+    obs.R = Eigen::Vector2d(0.01, 0.01).asDiagonal();
+    step.observations.push_back(obs);
+    rec.steps.push_back(step);
+    return rec;
+  };
+  EXPECT_NO_THROW(io::cornerLogText(base()));
+  core::Recording r = base();
+  r.steps[0].t = 2 * io::kMaxTime;
+  EXPECT_THROW(io::cornerLogText(r), std::invalid_argument);
+  r = base();
+  r.steps[0].control(0) = 1e155;
+  EXPECT_THROW(io::cornerLogText(r), std::invalid_argument);
+  r = base();
+  r.steps[0].observations[0].z(0) = 1e-300;
+  EXPECT_THROW(io::cornerLogText(r), std::invalid_argument);
+  r = base();
+  r.known[3] = {Eigen::Vector2d(1e300, 0.0), 0.1};
+  EXPECT_THROW(io::cornerLogText(r), std::invalid_argument);
+  r = base();
+  r.truth_landmarks[3] = Eigen::Vector2d(0.0, -2e6);
+  EXPECT_THROW(io::cornerLogText(r), std::invalid_argument);
+  r = base();
+  r.truth.push_back(core::Pose2(1e300, 0.0, 0.0));
+  EXPECT_THROW(io::cornerLogText(r), std::invalid_argument);
 }
 
 TEST(CornerLog, WriterRejectsWhatTheFormatCannotHold) {

@@ -161,7 +161,8 @@ TEST(OcEkf, ConstrainedRobotPointSolvesItsLeastSquaresProblem) {
   estimators::Ekf oc(estimators::LinearizationPoint::kObservabilityConstrained, opt);
   oc.reset(rec);
   for (const auto& o : rec.steps[0].observations) oc.observe(o);
-  oc.propagate(rec.steps[0].control, rec.steps[0].Q, 1.0, {1});
+  oc.setUpcomingLandmarkIds({1});
+  oc.propagate(rec.steps[0].control, rec.steps[0].Q, 1.0);
   // Pose 0 had no update, so p*_R = p_{R,0|0} = (0, 0) and D_0 = 0: n_R,1 = p_{R,1|0}.
   EXPECT_LT(startPoint(oc.jacobianLog().back().Phi_R, oc.state().robot().head<2>()).norm(), 1e-15);
   const Eigen::Vector2d n_R(oc.state().robot().head<2>());
@@ -192,12 +193,14 @@ TEST(OcEkf, ConstrainedRobotPointSolvesItsLeastSquaresProblem) {
 
   // Duplicates and an unmapped id in the next step's list change nothing.
   estimators::Ekf copy = oc;
-  oc.propagate(rec.steps[1].control, rec.steps[1].Q, 1.0, {2, 1, 7, 1});
+  oc.setUpcomingLandmarkIds({2, 1, 7, 1});
+  oc.propagate(rec.steps[1].control, rec.steps[1].Q, 1.0);
   EXPECT_LT(
       (startPoint(oc.jacobianLog().back().Phi_R, oc.state().robot().head<2>()) - p_star).norm(),
       1e-12);
   // With no mapped landmark measured next, p*_R is the estimate itself (the Std-EKF's point).
-  copy.propagate(rec.steps[1].control, rec.steps[1].Q, 1.0, {7});
+  copy.setUpcomingLandmarkIds({7});
+  copy.propagate(rec.steps[1].control, rec.steps[1].Q, 1.0);
   EXPECT_LT((startPoint(copy.jacobianLog().back().Phi_R, copy.state().robot().head<2>()) -
              s.robot().head<2>())
                 .norm(),

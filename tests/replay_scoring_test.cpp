@@ -16,9 +16,9 @@
 #include "ocslam/io/position_fixes.h"
 #include "ocslam/models/range_bearing_model.h"
 #include "ocslam/models/unicycle_model.h"
+#include "ocslam/output/monte_carlo_partial.h"
 #include "ocslam/replay/evaluation.h"
 #include "ocslam/replay/monte_carlo.h"
-#include "ocslam/replay/monte_carlo_partial.h"
 #include "ocslam/sim/simulator.h"
 #include "test_support.h"
 
@@ -161,9 +161,9 @@ TEST(FailedRuns, AreCountedAndLeftOutOfTheAveragesAndThePartials) {
   // The partial result carries the failed run, and a merge keeps it out of the averages.
   testing::TempDir dir;
   const nlohmann::json study = {{"scenario", "short circle"}, {"runs", 3}};
-  const nlohmann::json partial = replay::partialJson(study, "t", {1, 1}, mc, 2);
+  const nlohmann::json partial = output::partialJson(study, "t", {1, 1}, mc, 2);
   std::ofstream(dir / "p.json") << partial.dump();
-  const replay::MergedStudy merged = replay::mergePartials({dir / "p.json"});
+  const output::MergedStudy merged = output::mergePartials({dir / "p.json"});
   ASSERT_EQ(merged.result.estimators.size(), names.size());
   for (std::size_t e = 0; e < names.size(); ++e) {
     EXPECT_EQ(merged.result.estimators[e].failed_runs, 1) << names[e];
@@ -176,7 +176,7 @@ TEST(FailedRuns, AreCountedAndLeftOutOfTheAveragesAndThePartials) {
   nlohmann::json lost = partial;
   lost["filters"][0]["failed_runs"] = 0;
   std::ofstream(dir / "lost.json") << lost.dump();
-  EXPECT_THROW(replay::mergePartials({dir / "lost.json"}), core::InputError);
+  EXPECT_THROW(output::mergePartials({dir / "lost.json"}), core::InputError);
 }
 
 }  // namespace

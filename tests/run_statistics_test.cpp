@@ -1,21 +1,22 @@
 // The statistics of a consistency study (eval/run_statistics.h) against hand-computed values and
 // published chi-square table values.
 
+#include "ocslam/eval/run_statistics.h"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <vector>
 
 #include "ocslam/core/chi_square.h"
-#include "ocslam/eval/run_statistics.h"
 
 using namespace ocslam;
 
 TEST(RunStatistics, QuantilesInterpolateBetweenOrderStatistics) {
   const std::vector<double> v = {5, 1, 4, 2, 3, 10};  // sorted: 1 2 3 4 5 10
-  EXPECT_DOUBLE_EQ(eval::quantile(v, 0.5), 3.5);     // h = 2.5
-  EXPECT_DOUBLE_EQ(eval::quantile(v, 0.05), 1.25);   // h = 0.25
-  EXPECT_DOUBLE_EQ(eval::quantile(v, 0.95), 8.75);   // h = 4.75: 5 + 0.75 (10 - 5)
+  EXPECT_DOUBLE_EQ(eval::quantile(v, 0.5), 3.5);      // h = 2.5
+  EXPECT_DOUBLE_EQ(eval::quantile(v, 0.05), 1.25);    // h = 0.25
+  EXPECT_DOUBLE_EQ(eval::quantile(v, 0.95), 8.75);    // h = 4.75: 5 + 0.75 (10 - 5)
   EXPECT_DOUBLE_EQ(eval::quantile(v, 0.0), 1.0);
   EXPECT_DOUBLE_EQ(eval::quantile(v, 1.0), 10.0);
   EXPECT_DOUBLE_EQ(eval::quantile({7.0}, 0.3), 7.0);

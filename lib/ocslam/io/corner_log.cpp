@@ -124,8 +124,8 @@ class CornerLogParser {
           "on line " +
           std::to_string(start_line_) + ")");
     start_time_ = timeField(1);
-    rec_.start =
-        core::Pose2(in_.coordinate(2, "x"), in_.coordinate(3, "y"), core::wrapAngle(in_.number(4, "phi")));
+    rec_.start = core::Pose2(in_.coordinate(2, "x"), in_.coordinate(3, "y"),
+                             core::wrapAngle(in_.number(4, "phi")));
     const double sx = sigmaField(5, "sx"), sy = sigmaField(6, "sy"), sphi = sigmaField(7, "sphi");
     rec_.start_cov = Eigen::Vector3d(sx * sx, sy * sy, sphi * sphi).asDiagonal();
     start_line_ = in_.lineNumber();
@@ -208,8 +208,8 @@ class CornerLogParser {
       in_.fail("second TRUTH for the ODOM on line " + std::to_string(odom_lines_.back()) +
                " (expected one TRUTH per ODOM; the first is on line " +
                std::to_string(truth_lines_.back()) + ")");
-    truth_.back() =
-        core::Pose2(in_.coordinate(2, "x"), in_.coordinate(3, "y"), core::wrapAngle(in_.number(4, "phi")));
+    truth_.back() = core::Pose2(in_.coordinate(2, "x"), in_.coordinate(3, "y"),
+                                core::wrapAngle(in_.number(4, "phi")));
     truth_lines_.back() = in_.lineNumber();
     ++truth_count_;
   }
@@ -228,14 +228,15 @@ class CornerLogParser {
   void finish() {
     if (rec_.steps.empty())
       throw core::InputError(in_.path(), in_.lineNumber() + 1,
-                       "end of file without any ODOM record (expected at least one pose)");
+                             "end of file without any ODOM record (expected at least one pose)");
     if (truth_count_ == 0) return;
     for (std::size_t k = 0; k < rec_.steps.size(); ++k)
       if (truth_lines_[k] == 0)
-        throw core::InputError(in_.path(), odom_lines_[k],
-                         "this ODOM has no TRUTH line, but " + std::to_string(truth_count_) +
-                             " of the " + std::to_string(rec_.steps.size()) +
-                             " ODOM lines have one (expected one TRUTH after every ODOM, or none)");
+        throw core::InputError(
+            in_.path(), odom_lines_[k],
+            "this ODOM has no TRUTH line, but " + std::to_string(truth_count_) + " of the " +
+                std::to_string(rec_.steps.size()) +
+                " ODOM lines have one (expected one TRUTH after every ODOM, or none)");
     rec_.truth = std::move(truth_);
   }
 
@@ -288,6 +289,12 @@ void appendLine(std::string* out, const char* record, std::initializer_list<doub
 
 core::Recording loadCornerLog(const std::string& path) { return CornerLogParser(path).parse(); }
 
+/// Refuses a value the loader's range check would reject (docs/reliability.md, value ranges),
+/// so that everything the writer writes reloads.
+void checkWritableRange(double v, double lo, double hi, const char* what) {
+  if (!(v >= lo && v <= hi)) notWritable(std::string(what) + " outside the loader's value range");
+}
+
 std::string cornerLogText(const core::Recording& rec) {
   if (!rec.motion || rec.motion->name() != "unicycle")
     notWritable("the motion model must be the unicycle model");
@@ -306,22 +313,30 @@ std::string cornerLogText(const core::Recording& rec) {
   if (!source.empty()) out.append("# source: ").append(source).append("\n");
 
   const std::vector<double> s0 = diagonalSigmas(rec.start_cov, 3, "start_cov");
+  for (int i = 0; i < 2; ++i)
+    checkWritableRange(rec.start(i), -kMaxCoordinate, kMaxCoordinate, "a START coordinate");
   appendLine(&out, "START",
              {rec.steps[0].t, rec.start.x(), rec.start.y(), rec.start.z(), s0[0], s0[1], s0[2]});
   for (std::size_t k = 0; k < rec.steps.size(); ++k) {
     const core::Step& step = rec.steps[k];
     if (k > 0 && !(step.t > rec.steps[k - 1].t)) notWritable("step times must increase");
     if (step.control.size() != 2) notWritable("controls must be (v, w)");
+    checkWritableRange(step.t, -kMaxTime, kMaxTime, "a step time");
+    checkWritableRange(step.control(0), -kMaxRate, kMaxRate, "a speed");
+    checkWritableRange(step.control(1), -kMaxRate, kMaxRate, "a turn rate");
     const std::vector<double> so = diagonalSigmas(step.Q, 2, "Q");
     appendLine(&out, "ODOM", {step.t, step.control(0), step.control(1), so[0], so[1]});
     if (!rec.truth.empty()) {
       const core::Pose2& x = rec.truth[k];
+      checkWritableRange(x.x(), -kMaxCoordinate, kMaxCoordinate, "a TRUTH coordinate");
+      checkWritableRange(x.y(), -kMaxCoordinate, kMaxCoordinate, "a TRUTH coordinate");
       appendLine(&out, "TRUTH", {step.t, x.x(), x.y(), x.z()});
     }
     for (const core::Observation& obs : step.observations) {
       if (obs.landmark_id < 0) notWritable("every observation needs a landmark id >= 0");
       if (obs.z.size() != 2 || !(obs.z(0) > 0.0))
         notWritable("observations must be (range > 0, bearing)");
+      checkWritableRange(obs.z(0), kMinRange, kMaxCoordinate, "a range");
       const std::vector<double> sz = diagonalSigmas(obs.R, 2, "R");
       out.append("CORNER ");
       appendNumber(&out, step.t);
@@ -335,6 +350,8 @@ std::string cornerLogText(const core::Recording& rec) {
   }
   for (const auto& [id, known] : rec.known) {
     if (id < 0 || !(known.sigma > 0.0)) notWritable("KNOWN needs id >= 0 and sigma > 0");
+    for (int i = 0; i < 2; ++i)
+      checkWritableRange(known.p(i), -kMaxCoordinate, kMaxCoordinate, "a KNOWN coordinate");
     out.append("KNOWN ").append(std::to_string(id));
     for (double x : {known.p.x(), known.p.y(), known.sigma}) {
       out.push_back(' ');
@@ -344,6 +361,8 @@ std::string cornerLogText(const core::Recording& rec) {
   }
   for (const auto& [id, p] : rec.truth_landmarks) {
     if (id < 0) notWritable("TRUTH_CORNER needs id >= 0");
+    for (int i = 0; i < 2; ++i)
+      checkWritableRange(p(i), -kMaxCoordinate, kMaxCoordinate, "a TRUTH_CORNER coordinate");
     out.append("TRUTH_CORNER ").append(std::to_string(id));
     for (double x : {p.x(), p.y()}) {
       out.push_back(' ');

@@ -88,7 +88,8 @@ class GraphBuilder {
     const int i = readId(in, 1, "pose id i");
     const int j = readId(in, 2, "pose id j");
     ControlVec o(3);
-    o << in.coordinate(3, "dx"), in.coordinate(4, "dy"), in.bounded(5, "dth", -kMaxRate, kMaxRate, "rad");
+    o << in.coordinate(3, "dx"), in.coordinate(4, "dy"),
+        in.bounded(5, "dth", -kMaxRate, kMaxRate, "rad");
     const Eigen::Matrix3d Q = readNoise<3>(in, 6, options_.noise, "ODOMETRY");
 
     if (rec_.steps.empty()) {
@@ -140,7 +141,7 @@ class GraphBuilder {
   core::Recording finish(const LineReader& in) {
     if (rec_.steps.empty())
       throw core::InputError(in.path(), in.lineNumber() + 1,
-                       "expected ODOMETRY and LANDMARK records, found none");
+                             "expected ODOMETRY and LANDMARK records, found none");
     core::Step& last = rec_.steps.back();
     if (last.control.size() == 0) {
       // The last control is never applied (recording.h); keep it zero with the previous noise

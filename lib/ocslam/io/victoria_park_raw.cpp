@@ -23,7 +23,8 @@ constexpr int kMaxDetectionsPerScan = 10000;
 
 /// Line to blame when a file ends without a data row: the line after the last one read.
 [[noreturn]] void failNoRows(const LineReader& in, const std::string& what) {
-  throw core::InputError(in.path(), in.lineNumber() + 1, "expected " + what + ", found end of file");
+  throw core::InputError(in.path(), in.lineNumber() + 1,
+                         "expected " + what + ", found end of file");
 }
 
 /// Fails unless t is later than the previous row's time.
@@ -127,7 +128,9 @@ class HeldOdometryAverager {
 };
 
 void checkOptions(const std::string& dir, const VictoriaRawOptions& o) {
-  auto bad = [&](const std::string& what) { throw core::InputError(dir, 0, "invalid option: " + what); };
+  auto bad = [&](const std::string& what) {
+    throw core::InputError(dir, 0, "invalid option: " + what);
+  };
   if (o.max_scans == 0 || o.max_scans < -1) bad("max_scans must be positive or -1 (all)");
   if (!(o.sigma_speed > 0.0) || !(o.sigma_steering > 0.0)) bad("odometry sigmas must be positive");
   if (!(o.odometry_sample_period >= 0.0)) bad("odometry_sample_period must be >= 0");
@@ -196,15 +199,16 @@ core::Recording toRecording(const VictoriaRawData& data, const VictoriaRawOption
     // Hostile inputs (scan times 1e-308 or 1e308 apart, speeds near 1e308) would otherwise give
     // an infinite control or a zero or infinite noise.
     if (!std::isfinite(dt) || !step.control.allFinite())
-      throw core::InputError(data.dir + "/vp_laser_trees.txt", scan.line,
-                       "the odometry averaged from this scan to the next is not finite (expected "
-                       "scan times and odometry values of a plausible size)");
+      throw core::InputError(
+          data.dir + "/vp_laser_trees.txt", scan.line,
+          "the odometry averaged from this scan to the next is not finite (expected "
+          "scan times and odometry values of a plausible size)");
     if (!(std::min(step.Q(0, 0), step.Q(1, 1)) >= std::numeric_limits<double>::min()) ||
         !step.Q.allFinite())
       throw core::InputError(data.dir + "/vp_laser_trees.txt", scan.line,
-                       "the interval of " + std::to_string(dt) +
-                           " s to the next scan gives a control noise out of range (expected "
-                           "scans a plausible interval apart)");
+                             "the interval of " + std::to_string(dt) +
+                                 " s to the next scan gives a control noise out of range (expected "
+                                 "scans a plausible interval apart)");
 
     for (const VictoriaTreeDetection& d : scan.detections) {
       if (!(d.range > options.min_range && d.range < options.max_range)) continue;
