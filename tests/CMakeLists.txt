@@ -38,6 +38,7 @@ set(OCSLAM_DATASET_TESTS
 # app: runs the executables of apps/ (and the plot scripts).
 set(OCSLAM_APP_TESTS
   "Cli.*"
+  "ValueRangeEdges.*"
   "ReplayApp.*"
   "MonteCarloApp.*"
   "ObservabilityApp.*"

@@ -9,6 +9,7 @@
 #include <fstream>
 #include <limits>
 #include <memory>
+#include <sstream>
 
 #include "ocslam/core/angles.h"
 #include "ocslam/core/input_error.h"
@@ -17,6 +18,7 @@
 #include "ocslam/models/range_bearing_model.h"
 #include "ocslam/models/unicycle_model.h"
 #include "ocslam/output/monte_carlo_partial.h"
+#include "ocslam/registry/estimator_registry.h"
 #include "ocslam/replay/evaluation.h"
 #include "ocslam/replay/monte_carlo.h"
 #include "ocslam/sim/simulator.h"
@@ -177,6 +179,130 @@ TEST(FailedRuns, AreCountedAndLeftOutOfTheAveragesAndThePartials) {
   lost["filters"][0]["failed_runs"] = 0;
   std::ofstream(dir / "lost.json") << lost.dump();
   EXPECT_THROW(output::mergePartials({dir / "lost.json"}), core::InputError);
+}
+
+// ---- no accepted input aborts a run -------------------------------------------------------
+
+/// An estimator that throws at its 50th propagation (a stand-in for any internal error).
+class ThrowsAtStep50 final : public estimators::Estimator {
+ public:
+  explicit ThrowsAtStep50(const estimators::EstimatorOptions& o) : Estimator(o) {}
+  std::string name() const override { return "test-throws-at-50"; }
+  void propagate(const ControlVec& o, const ControlCov&, double dt) override {
+    if (++step_ == 50) throw std::runtime_error("internal failure for the test");
+    state_.setRobot(motion_->propagate(state_.robot(), o, dt));
+  }
+  estimators::ObservationOutcome observe(const core::Observation&) override {
+    return estimators::ObservationOutcome::kSkipped;
+  }
+};
+
+TEST(FailedRuns, AnEstimatorThatThrowsFailsItsRunAndTheOthersKeepTheirs) {
+  registry::EstimatorDescriptor d;
+  d.name = "test-throws-at-50";
+  d.description = "throws at step 50 (a test of the failure path)";
+  d.make = [](const estimators::EstimatorOptions& o) -> std::unique_ptr<estimators::Estimator> {
+    return std::make_unique<ThrowsAtStep50>(o);
+  };
+  d.in_all = false;
+  registry::registerEstimator(d);
+  const core::Recording rec = sim::simulate(shortCircle(), 3);
+  const replay::EstimatorRun bad = replay::runAndScore(rec, "test-throws-at-50", {});
+  EXPECT_EQ(bad.failure_step, 50);
+  EXPECT_NE(bad.failure_reason.find("internal failure for the test"), std::string::npos);
+  EXPECT_FALSE(bad.report.scored);
+  const replay::EstimatorRun good = replay::runAndScore(rec, "std-ekf", {});
+  EXPECT_LT(good.failure_step, 0);
+  EXPECT_TRUE(good.report.scored);
+}
+
+TEST(FailedRuns, TheSmootherNeverHandsANonFiniteEstimateToCeres) {
+  // A NaN control at step 125: before, the re-solve at step 200 aborted the process inside Ceres
+  // ("PlusJacobian computation failed for x: -nan"). Now the run fails the health check.
+  core::Recording rec = sim::simulate(shortCircle(), 3);
+  ASSERT_GT(rec.steps.size(), 220u);
+  rec.steps[125].control(0) = std::numeric_limits<double>::quiet_NaN();
+  const replay::EstimatorRun run = replay::runAndScore(rec, "isam-like", {});
+  EXPECT_GE(run.failure_step, 125);
+  EXPECT_LE(run.failure_step, 127);
+  EXPECT_FALSE(run.report.scored);
+}
+
+}  // namespace
+}  // namespace ocslam
+
+// ---- numbers at the edges of the value ranges through every app ------------------------------
+
+namespace ocslam {
+namespace {
+
+/// The first `lines` lines of the bundled indoor recording, where the first record after line
+/// 400 that starts with `prefix` keeps its first `keep` fields (tag, time, id) and gets `fields`
+/// for the rest.
+std::string indoorExcerpt(int lines, const std::string& prefix, int keep,
+                          const std::string& fields) {
+  std::ifstream in(testing::sourceDir() + "/data/indoor.clog");
+  std::string out, line;
+  bool replaced = false;
+  bool cut = false;
+  for (int n = 0; std::getline(in, line); ++n) {
+    cut = cut || (n >= lines && line.rfind("ODOM ", 0) == 0);  // end after a whole step
+    if (cut && line.rfind("KNOWN ", 0) != 0 && line.rfind("TRUTH_CORNER ", 0) != 0) continue;
+    if (!replaced && n > 400 && line.rfind(prefix + " ", 0) == 0) {
+      std::stringstream ss(line);
+      std::string kept, token;
+      for (int k = 0; k < keep && ss >> token; ++k) kept += token + " ";
+      line = kept + fields;
+      replaced = true;
+    }
+    out += line + "\n";
+  }
+  EXPECT_TRUE(replaced) << prefix;
+  return out;
+}
+
+/// True when every estimator of a replay JSON has finite metrics or is flagged as failed.
+void expectFiniteOrFlagged(const std::string& json_path, const std::string& what) {
+  const nlohmann::json j = nlohmann::json::parse(testing::readFile(json_path));
+  for (const auto& f : j.at("filters")) {
+    if (!f.at("failure").is_null()) continue;
+    for (const char* key : {"robot_position_rmse_m", "robot_pose_nees", "robot_heading_rmse_rad"})
+      EXPECT_TRUE(f.at(key).is_number() && std::isfinite(f.at(key).get<double>()))
+          << what << ": " << f.at("name") << " " << key << " = " << f.at(key);
+  }
+}
+
+TEST(ValueRangeEdges, NoAppAbortsAndEveryPrintedNumberIsFiniteOrFlagged) {
+  struct Edge {
+    const char* name;
+    const char* prefix;
+    int keep;
+    std::string fields;
+  };
+  const std::vector<Edge> edges = {
+      {"smallest range", "CORNER", 3, "0.000001 0.779255 0.051213 0.0175"},
+      {"largest range", "CORNER", 3, "1000000 0.779255 0.051213 0.0175"},
+      {"fastest speed", "ODOM", 2, "10000 0.000767 0.00282842712474619 0.0141421356"},
+      {"fastest turn", "ODOM", 2, "0.4 -10000 0.00282842712474619 0.0141421356"},
+      {"truth at the edge", "TRUTH", 2, "1000000 -1000000 3"},
+  };
+  for (const Edge& e : edges) {
+    testing::TempDir dir;
+    const std::string input = dir / "edge.clog";
+    std::ofstream(input) << indoorExcerpt(2600, e.prefix, e.keep, e.fields);
+    const auto replay = testing::run(testing::appPath("ocslam-replay") + " -q -i " + input +
+                                     " -f all,isam-like --json " + (dir / "r.json"));
+    ASSERT_EQ(replay.status, 0) << e.name << "\n" << replay.output;  // the input is valid
+    expectFiniteOrFlagged(dir / "r.json", e.name);
+    const auto map = testing::run(testing::appPath("ocslam-map") + " -q -i " + input + " --out " +
+                                  (dir / "map.ref"));
+    // 0, or 1 when no initial guess is usable: never a signal (status -1 here).
+    EXPECT_TRUE(map.status == 0 || map.status == 1) << e.name << "\n" << map.output;
+    const auto obs = testing::run(testing::appPath("ocslam-observability") + " -q -i " + input +
+                                  " --every 50 --json " + (dir / "o.json"));
+    EXPECT_EQ(obs.status, 0) << e.name << "\n" << obs.output;
+    EXPECT_EQ(obs.output.find("nan"), std::string::npos) << e.name << "\n" << obs.output;
+  }
 }
 
 }  // namespace

@@ -25,6 +25,8 @@ def load(path):
         if reader.fieldnames is None or not need.issubset(reader.fieldnames):
             sys.exit(f"{path}:1: expected an ocslam-observability CSV header with {sorted(need)}")
         for line, r in enumerate(reader, start=2):
+            if r.get("failure"):  # the estimator diverged here: no numbers to plot
+                continue
             try:
                 angle = r.get("weakest3_angle_to_true_rad", "")
                 rows[r["estimator"]].append((

@@ -59,6 +59,12 @@ int runObservability(const ObservabilityCommand& c) {
     }
     spdlog::info("running {} ...", name);
     for (const auto& r : replay::observabilityStudy(rec, {name}, steps, c.tolerance)) {
+      rows.push_back(r);
+      if (!r.failure.empty()) {
+        std::printf("%-10s %8d %6s  failed: %s\n", name.c_str(), r.step, "-", r.failure.c_str());
+        spdlog::warn("{}: {}", name, r.failure);
+        continue;
+      }
       char buf[256];
       std::snprintf(buf, sizeof buf, "%.2e %.2e %.2e %.2e", r.smallestAt(4), r.smallestAt(3),
                     r.smallestAt(2), r.smallestAt(1));
@@ -66,7 +72,6 @@ int runObservability(const ObservabilityCommand& c) {
                   output::angleText(r.angle_to_true_rad, "-").c_str(),
                   output::angleText(r.weakest3_angle_to_true_rad, "-").c_str());
       std::fflush(stdout);
-      rows.push_back(r);
     }
   }
   if (!c.csv_path.empty()) io::writeFileAtomically(c.csv_path, output::observabilityCsv(rows));

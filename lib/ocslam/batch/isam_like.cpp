@@ -6,6 +6,7 @@
 #include <Eigen/LU>
 #include <algorithm>
 #include <array>
+#include <limits>
 #include <stdexcept>
 #include <string>
 
@@ -64,6 +65,7 @@ IsamLike::~IsamLike() = default;
 void IsamLike::reset(const core::Recording& recording) {
   Estimator::reset(recording);
   isam_counters_ = IsamLikeCounters{};
+  stopped_ = false;
   graph_ = std::make_unique<Graph>();
   Graph& g = *graph_;
   g.kind = batch::measurementKind(recording);  // throws for bearing-only and other models
@@ -104,6 +106,16 @@ void IsamLike::propagate(const ControlVec& o, const ControlCov& Q, double dt) {
   Graph& g = *graph_;
   const core::Pose2 x_prev = state_.robot();
   const core::Pose2 x_new = motion_->propagate(x_prev, o, dt);
+  if (stopped_ || !x_new.allFinite()) {
+    // The estimate is no longer finite: Ceres would abort the process on such a parameter
+    // (docs/reliability.md). The smoother stops; its state stays non-finite, so the replay's
+    // health check reports the run as failed.
+    stopped_ = true;
+    state_.setRobot(core::Pose2::Constant(std::numeric_limits<double>::quiet_NaN()));
+    ++step_;
+    ++counters_.propagations;
+    return;
+  }
   // The new pose starts at the motion model's prediction: the odometry residual is zero there.
   if (g.pose_count >= g.max_poses)
     throw std::logic_error("isam-like: more propagations than the recording has steps");
@@ -142,7 +154,7 @@ void IsamLike::propagate(const ControlVec& o, const ControlCov& Q, double dt) {
 }
 
 ObservationOutcome IsamLike::observe(const core::Observation& obs) {
-  if (obs.landmark_id < 0) return ObservationOutcome::kSkipped;
+  if (stopped_ || obs.landmark_id < 0) return ObservationOutcome::kSkipped;
   if (obs.z.size() != 2 || obs.R.rows() != 2 || obs.R.cols() != 2)
     throw std::invalid_argument("isam-like: observation is not 2-D");
   Graph& g = *graph_;
@@ -231,6 +243,14 @@ void IsamLike::copyStateToGraph() {
 
 void IsamLike::fullSolve() {
   Graph& g = *graph_;
+  // A non-finite estimate (a run that has already diverged) must never reach Ceres, which
+  // aborts the process on a non-finite parameter (docs/reliability.md). The state stays as it
+  // is, so the replay's health check reports the run as failed, and no re-solve happens.
+  if (stopped_ || !state_.mean().allFinite() || !state_.cov().allFinite()) {
+    stopped_ = true;
+    ++isam_counters_.skipped_solves;
+    return;
+  }
   const double t0 = threadCpu();
   ceres::Solver::Options so;
   so.linear_solver_type = ceres::SPARSE_NORMAL_CHOLESKY;

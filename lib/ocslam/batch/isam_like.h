@@ -41,6 +41,7 @@ struct IsamLikeCounters {
   int full_solves = 0;
   int unconverged_solves = 0;         ///< re-solves whose last stage stopped without CONVERGENCE
   int covariance_failures = 0;        ///< re-solves after which ceres::Covariance failed
+  int skipped_solves = 0;             ///< re-solves skipped: the estimate was not finite
   double full_solve_cpu_s = 0;        ///< thread CPU time of the full re-solves
   double covariance_cpu_s = 0;        ///< thread CPU time of ceres::Covariance
   std::vector<int> full_solve_steps;  ///< the step (pose index) of every full re-solve
@@ -68,6 +69,7 @@ class IsamLike final : public estimators::Estimator {
   IsamLikeOptions isam_;
   IsamLikeCounters isam_counters_;
   std::unique_ptr<Graph> graph_;
+  bool stopped_ = false;        ///< the estimate stopped being finite: Ceres is no longer called
   Eigen::MatrixXd PHt_buffer_;  ///< the incremental update's reused n x 2 workspace: P H^T
 };
 

@@ -16,10 +16,14 @@ std::string angleText(double angle, const char* none) {
 std::string observabilityCsv(const std::vector<replay::ObservabilityRow>& rows) {
   std::string csv =
       "step,estimator,nullspace_dim,sigma_4th_smallest,sigma_3rd_smallest,"
-      "sigma_2nd_smallest,sigma_smallest,angle_to_true_rad,weakest3_angle_to_true_rad\n";
+      "sigma_2nd_smallest,sigma_smallest,angle_to_true_rad,weakest3_angle_to_true_rad,failure\n";
   for (const replay::ObservabilityRow& r : rows) {
     char row[512];
-    std::snprintf(row, sizeof row, "%d,%s,%d,%.6g,%.6g,%.6g,%.6g,%s,%s\n", r.step,
+    if (!r.failure.empty()) {  // no numbers: the estimator diverged at this step
+      csv += std::to_string(r.step) + "," + r.estimator + ",,,,,,,,diverged\n";
+      continue;
+    }
+    std::snprintf(row, sizeof row, "%d,%s,%d,%.6g,%.6g,%.6g,%.6g,%s,%s,\n", r.step,
                   r.estimator.c_str(), r.nullspace_dim, r.smallestAt(4), r.smallestAt(3),
                   r.smallestAt(2), r.smallestAt(1), angleText(r.angle_to_true_rad, "").c_str(),
                   angleText(r.weakest3_angle_to_true_rad, "").c_str());
@@ -37,6 +41,7 @@ nlohmann::json observabilityJson(const std::string& input, const core::Recording
     nlohmann::json j;
     j["step"] = r.step;
     j["estimator"] = r.estimator;
+    j["failure"] = r.failure.empty() ? nlohmann::json(nullptr) : nlohmann::json(r.failure);
     j["state_dim"] = r.state_dim;
     j["nullspace_dim"] = r.nullspace_dim;
     j["relative_tolerance"] = tolerance;

@@ -1,7 +1,9 @@
 #include "ocslam/replay/evaluation.h"
 
 #include <algorithm>
+#include <exception>
 #include <optional>
+#include <string>
 
 #include "ocslam/estimators/state_health.h"
 #include "ocslam/registry/estimator_registry.h"
@@ -30,7 +32,9 @@ EstimatorRun runAndScore(const core::Recording& recording, const std::string& na
     associator.emplace(association ? *association : association::AssociatorOptions{});
     replay_options.associator = &*associator;
   }
+  int steps_done = 0;
   replay_options.on_step = [&](int k, const estimators::SlamState& s) {
+    steps_done = k + 1;
     if (run.failure_step >= 0) return;  // failed earlier: nothing more is scored
     const bool full = health_interval > 0 && (k % health_interval == 0 || k == last);
     if (auto problem = estimators::checkStateHealth(s, full)) {
@@ -40,7 +44,17 @@ EstimatorRun runAndScore(const core::Recording& recording, const std::string& na
     }
     if (scorer) scorer->score(k, s);
   };
-  run.result = replay(recording, *est, replay_options);
+  try {
+    run.result = replay(recording, *est, replay_options);
+  } catch (const std::exception& e) {
+    // An estimator that throws on data the loaders accepted fails this run like a health-check
+    // failure: its result is flagged, the other estimators' results are kept
+    // (docs/reliability.md).
+    if (run.failure_step < 0) {
+      run.failure_step = steps_done;
+      run.failure_reason = std::string("the estimator stopped with an error: ") + e.what();
+    }
+  }
   if (scorer) run.errors = scorer->errors();
   eval::EstimatorReport& r = run.report;
   r.name = name;

@@ -66,12 +66,22 @@ void studyEstimator(const core::Recording& rec, const std::string& name,
   for (int k : steps) {
     const Eigen::MatrixXd M = eval::observabilityMatrix(est->jacobianLog(), landmarks_at[k], k);
     if (M.rows() == 0) continue;
-    const eval::NullspaceAnalysis a = eval::analyzeNullspace(M, tolerance);
-    const Eigen::VectorXd& sv = a.singular_values;
-    const int n = static_cast<int>(sv.size());
     ObservabilityRow row;
     row.step = k;
     row.estimator = name;
+    const eval::NullspaceAnalysis a =
+        M.allFinite() ? eval::analyzeNullspace(M, tolerance) : eval::NullspaceAnalysis{};
+    if (!M.allFinite() || !a.singular_values.allFinite() || a.singular_values.size() == 0 ||
+        !(a.singular_values(0) > 0.0)) {
+      // Never print nan singular values (docs/reliability.md): the estimator diverged.
+      row.failure =
+          "the observability matrix (54) is not finite at this step (the estimator's "
+          "state diverged); later steps are not studied";
+      rows->push_back(row);
+      return;
+    }
+    const Eigen::VectorXd& sv = a.singular_values;
+    const int n = static_cast<int>(sv.size());
     row.state_dim = n;
     row.nullspace_dim = a.dimension;
     for (int i = 1; i <= std::min(6, n); ++i) row.smallest.push_back(sv(n - i) / sv(0));

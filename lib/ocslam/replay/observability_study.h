@@ -24,6 +24,9 @@ struct ObservabilityRow {
   double largest_singular_value = 0;
   double angle_to_true_rad = -1;  ///< -1: not available (no TRUTH, or nullspace not 3-D)
   double weakest3_angle_to_true_rad = -1;
+  /// Non-empty when the matrix (54) of this step is not finite (the estimator's state diverged):
+  /// the row carries no numbers, and the estimator's later steps are not studied.
+  std::string failure;
   /// The i-th smallest relative singular value (1: the smallest); 1 beyond the state size.
   double smallestAt(int i) const;
 };
