@@ -182,6 +182,11 @@ TEST(ShardedMonteCarlo, MergedPartialsPrintExactlyTheUnshardedStudy) {
   const auto jm = nlohmann::json::parse(testing::readFile(dir / "merged.json"));
   EXPECT_EQ(withoutMeasuredTimes(jw), withoutMeasuredTimes(jm));  // every number, bit for bit
   EXPECT_EQ(jm["runs"], 7);
+  for (const auto& f : jm["filters"]) {  // the per-run records and quantiles merge exactly too
+    ASSERT_EQ(f["per_run"].size(), 7u);
+    for (int i = 0; i < 7; ++i) EXPECT_EQ(f["per_run"][i]["run"], i);
+    EXPECT_TRUE(f["median"].is_object() && f["consistency"].is_object());
+  }
   ASSERT_FALSE(tableBody(whole.output).empty());
   EXPECT_EQ(tableBody(whole.output), tableBody(merged.output));
   for (const char* e : {"std-ekf", "oc-ekf", "oc-ukf"}) {

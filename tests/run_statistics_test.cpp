@@ -76,7 +76,7 @@ TEST(RunStatistics, VerdictCountsTheStepsInsideTheInterval) {
   EXPECT_DOUBLE_EQ(eval::shareInsideChiSquareBand({0.1, 1.0, 5.0, 9.0, 10.0}, 3), 0.6);
 }
 
-TEST(RunStatistics, DivergenceNeedsTheWholeFinalWindowAboveTheThreshold) {
+TEST(RunStatistics, DivergenceNeedsMostOfTheFinalWindowAboveTheThreshold) {
   const eval::DivergenceRule rule;
   EXPECT_NEAR(rule.threshold(), 21.108, 5e-4);
   EXPECT_EQ(rule.window(1000), 50);  // 5 % of the steps
@@ -87,18 +87,21 @@ TEST(RunStatistics, DivergenceNeedsTheWholeFinalWindowAboveTheThreshold) {
   std::vector<double> nees(1000, 3.0);
   for (int k = 900; k < 1000; ++k) nees[k] = 500.0;
   EXPECT_TRUE(eval::hasDiverged(nees, rule));
-  // One step of the final 50 back inside: it has not ended diverged.
-  nees[975] = 20.0;
+  // Its error swings through zero at some steps of the final window: still diverged...
+  for (int k = 950; k < 1000; k += 3) nees[k] = 1.0;  // 17 of the last 50 steps back inside
+  EXPECT_TRUE(eval::hasDiverged(nees, rule));
+  // ...but not once half of the final window is back inside the bound.
+  for (int k = 950; k < 975; ++k) nees[k] = 1.0;  // 25 + 8 of 50 inside: 17 above
   EXPECT_FALSE(eval::hasDiverged(nees, rule));
   // A huge excursion in the middle that recovers: not diverged, though its mean is large.
   std::vector<double> recovered(1000, 3.0);
   for (int k = 100; k < 600; ++k) recovered[k] = 1e4;
   EXPECT_FALSE(eval::hasDiverged(recovered, rule));
-  // Just above the threshold everywhere at the end: diverged; just below: not.
+  // The count is strict: 6 of a 10-step window just above the threshold diverge, 5 do not.
   std::vector<double> edge(200, 3.0);
-  for (int k = 190; k < 200; ++k) edge[k] = rule.threshold() * (1 + 1e-9);
+  for (int k = 190; k < 196; ++k) edge[k] = rule.threshold() * (1 + 1e-9);
   EXPECT_TRUE(eval::hasDiverged(edge, rule));
-  edge[199] = rule.threshold() * (1 - 1e-9);
+  edge[195] = rule.threshold() * (1 - 1e-9);
   EXPECT_FALSE(eval::hasDiverged(edge, rule));
   EXPECT_FALSE(eval::hasDiverged({}, rule));
 }

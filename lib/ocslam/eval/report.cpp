@@ -73,6 +73,23 @@ std::string formatTable(const std::string& title, const std::vector<EstimatorRep
       return r.associated ? std::to_string(r.associated_clutter) : std::string("-");
     });
   }
+  bool any_statistics = false;
+  for (const EstimatorReport& r : rows) any_statistics |= r.has_run_statistics;
+  if (any_statistics) {  // a Monte-Carlo study: the distribution and the verdict beside the mean
+    line("Robot pose NEES, median", [&](const EstimatorReport& r) {
+      return r.has_run_statistics ? scored(r, r.median_pose_nees, 4) : "-";
+    });
+    line("Diverged runs (in the mean)", [](const EstimatorReport& r) {
+      return r.has_run_statistics ? std::to_string(r.diverged_runs) : std::string("-");
+    });
+    line("Pose ANEES in 95% interval", [&](const EstimatorReport& r) {
+      if (!r.has_run_statistics || !r.scored) return std::string("-");
+      char buf[32];
+      std::snprintf(buf, sizeof buf, "%.0f%% %s", 100.0 * r.anees_inside_fraction,
+                    r.consistent ? "ok" : "no");
+      return std::string(buf);
+    });
+  }
   bool any_failure = false;
   for (const EstimatorReport& r : rows) any_failure |= r.failure_step >= 0 || r.failed_runs > 0;
   if (any_failure)

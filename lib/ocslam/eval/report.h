@@ -23,6 +23,12 @@ struct EstimatorReport {
   int failure_step = -1;      ///< first step that failed the numerical health checks
   std::string failure_reason;
   int failed_runs = 0;  ///< Monte-Carlo: runs with a numerical failure (left out)
+  /// Monte-Carlo statistics beyond the mean (replay/monte_carlo_report.h).
+  bool has_run_statistics = false;
+  double median_pose_nees = 0;       ///< median over runs of the per-run pose NEES
+  int diverged_runs = 0;             ///< runs meeting eval::hasDiverged (kept in the means)
+  double anees_inside_fraction = 0;  ///< share of steps whose pose ANEES is in its 95 % interval
+  bool consistent = false;           ///< eval::aneesVerdict on the pose
   /// Data association (recordings without landmark ids): sightings matched to mapped
   /// landmarks, dropped as ambiguous, and provisional candidates dropped as clutter.
   bool associated = false;

@@ -43,9 +43,10 @@ bool hasDiverged(const std::vector<double>& pose_nees, const DivergenceRule& rul
   if (steps == 0) return false;
   const double threshold = rule.threshold();
   const int window = rule.window(steps);
+  int above = 0;
   for (int k = steps - window; k < steps; ++k)
-    if (!(pose_nees[k] > threshold)) return false;
-  return true;
+    if (pose_nees[k] > threshold) ++above;
+  return above > rule.share_above * window;
 }
 
 AneesInterval aneesInterval(double dof, int runs, double confidence) {

@@ -21,15 +21,17 @@ struct Distribution {
 Distribution distributionOf(const std::vector<double>& values);
 
 /// When a run counts as diverged: its robot-pose NEES lies above the chi-square(dof)
-/// `probability` quantile at every one of the last `window` scored steps, with window =
-/// max(min_window, ceil(window_fraction * steps)). A consistent estimator exceeds that quantile
-/// at one step with probability 1 - probability (1e-4), so a whole final window above it means
-/// the covariance no longer bounds the error and the run ended without recovering.
+/// `probability` quantile at more than `share_above` of the last `window` scored steps, with
+/// window = max(min_window, ceil(window_fraction * steps)). A consistent estimator exceeds that
+/// quantile at one step with probability 1 - probability (1e-4), so a final window mostly above
+/// it means the covariance no longer bounds the error and the run ended without recovering.
+/// (Not "every step": on a loop the error of a diverged run swings through zero now and then.)
 struct DivergenceRule {
   double probability = 0.9999;
   double dof = 3.0;
   double window_fraction = 0.05;
   int min_window = 10;
+  double share_above = 0.5;
   /// The NEES threshold chi2_probability(dof) (21.108 for the defaults).
   double threshold() const;
   /// The window for a run of `steps` scored steps (all of them when the run is shorter).

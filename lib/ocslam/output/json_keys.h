@@ -39,9 +39,29 @@ inline constexpr const char* kFailure = "failure";
 inline constexpr const char* kFailedRuns = "failed_runs";
 inline constexpr const char* kLandmarksMapped = "landmarks_mapped";
 
+// The statistics of a Monte-Carlo study beyond the mean (docs/outputs.md).
+inline constexpr const char* kPerRun = "per_run";
+inline constexpr const char* kRun = "run";
+inline constexpr const char* kFailed = "failed";
+inline constexpr const char* kDiverged = "diverged";
+inline constexpr const char* kDivergedRuns = "diverged_runs";
+inline constexpr const char* kDivergenceRule = "divergence_rule";
+inline constexpr const char* kMedian = "median";
+inline constexpr const char* kP05 = "p05";
+inline constexpr const char* kP95 = "p95";
+inline constexpr const char* kMax = "max";
+inline constexpr const char* kMeanWithoutDiverged = "mean_without_diverged";
+inline constexpr const char* kConsistency = "consistency";
+inline constexpr const char* kAneesInterval = "anees_95_interval";
+inline constexpr const char* kAneesInsideFraction = "anees_steps_inside_fraction";
+inline constexpr const char* kConsistent = "consistent";
+inline constexpr const char* kLandmarkAneesInterval = "landmark_anees_95_interval";
+inline constexpr const char* kLandmarkAneesInsideFraction = "landmark_anees_steps_inside_fraction";
+inline constexpr const char* kAccumulatorWithoutDiverged = "accumulator_without_diverged";
+
 // The partial result of a sharded Monte-Carlo study (docs/sharding.md).
 inline constexpr const char* kPartialFormat = "ocslam-montecarlo-partial";  ///< its "format"
-inline constexpr int kPartialVersion = 1;                                   ///< its "version"
+inline constexpr int kPartialVersion = 2;                                   ///< its "version"
 inline constexpr const char* kStudy = "study";
 inline constexpr const char* kTitle = "title";
 inline constexpr const char* kShard = "shard";

@@ -12,6 +12,70 @@ namespace ocslam::output {
 
 using replay::MonteCarloResult;
 
+namespace {
+
+nlohmann::json metrics(const eval::ErrorSummary& m) {
+  return {{keys::kPositionRmse, m.robot_position_rmse_m},
+          {keys::kHeadingRmse, m.robot_heading_rmse_rad},
+          {keys::kPoseNees, m.robot_pose_nees},
+          {keys::kLandmarkRmse, m.landmark_position_rmse_m},
+          {keys::kLandmarkNees, m.landmark_position_nees}};
+}
+
+nlohmann::json quantileMetrics(const replay::RunDistributions& d,
+                               double eval::Distribution::*which) {
+  return {{keys::kPositionRmse, d.robot_position_rmse_m.*which},
+          {keys::kHeadingRmse, d.robot_heading_rmse_rad.*which},
+          {keys::kPoseNees, d.robot_pose_nees.*which},
+          {keys::kLandmarkRmse, d.landmark_position_rmse_m.*which},
+          {keys::kLandmarkNees, d.landmark_position_nees.*which}};
+}
+
+}  // namespace
+
+nlohmann::json runRecordJson(const replay::RunRecord& r) {
+  nlohmann::json j = metrics(r.errors);
+  j[keys::kRun] = r.run;
+  j[keys::kSeed] = r.seed;
+  j[keys::kFailed] = r.failed;
+  j[keys::kDiverged] = r.diverged;
+  if (r.failed)
+    for (const char* k : {keys::kPositionRmse, keys::kHeadingRmse, keys::kPoseNees,
+                          keys::kLandmarkRmse, keys::kLandmarkNees})
+      j[k] = nullptr;
+  return j;
+}
+
+void addRunStatistics(const replay::MonteCarloEstimatorResult& e, nlohmann::json* f) {
+  nlohmann::json& j = *f;
+  j[keys::kPerRun] = nlohmann::json::array();
+  for (const replay::RunRecord& r : e.per_run) j[keys::kPerRun].push_back(runRecordJson(r));
+  j[keys::kDivergedRuns] = e.diverged_runs;
+  j[keys::kDivergenceRule] =
+      "pose NEES above the chi-square(3) 0.9999 quantile (21.108) at more than half of the last "
+      "max(10, 5% of the) scored steps";
+  const bool any = e.accumulator.runs() > 0;
+  const replay::RunDistributions d = replay::runDistributions(e);
+  j[keys::kMedian] = any ? quantileMetrics(d, &eval::Distribution::median) : nullptr;
+  j[keys::kP05] = any ? quantileMetrics(d, &eval::Distribution::p05) : nullptr;
+  j[keys::kP95] = any ? quantileMetrics(d, &eval::Distribution::p95) : nullptr;
+  j[keys::kMax] = any ? quantileMetrics(d, &eval::Distribution::max) : nullptr;
+  j[keys::kMeanWithoutDiverged] = e.accumulator_without_diverged.runs() > 0
+                                      ? metrics(e.accumulator_without_diverged.summary())
+                                      : nlohmann::json(nullptr);
+  if (any) {
+    const replay::StudyVerdict v = replay::studyVerdict(e);
+    j[keys::kConsistency] = {
+        {keys::kAneesInterval, {v.pose.interval.lo, v.pose.interval.hi}},
+        {keys::kAneesInsideFraction, v.pose.inside_fraction},
+        {keys::kConsistent, v.pose.consistent},
+        {keys::kLandmarkAneesInterval, {v.landmark.interval.lo, v.landmark.interval.hi}},
+        {keys::kLandmarkAneesInsideFraction, v.landmark.inside_fraction}};
+  } else {
+    j[keys::kConsistency] = nullptr;
+  }
+}
+
 nlohmann::json monteCarloJson(const nlohmann::json& study, const MonteCarloResult& result,
                               int threads) {
   nlohmann::json j;
@@ -27,13 +91,17 @@ nlohmann::json monteCarloJson(const nlohmann::json& study, const MonteCarloResul
   j[keys::kWallTime] = result.wall_time_s;
   j[keys::kThreads] = threads;
   j[keys::kFilters] = nlohmann::json::array();
-  for (const auto& r : replay::monteCarloRows(result)) {
+  const std::vector<eval::EstimatorReport> rows = replay::monteCarloRows(result);
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    const eval::EstimatorReport& r = rows[i];
+    const replay::MonteCarloEstimatorResult& e = result.estimators[i];
     nlohmann::json f = estimatorJson(r);
     f.erase(keys::kFinalPose);
     f.erase(keys::kLandmarksMapped);
     f[keys::kCpuTimePerRun] = result.runs > 0 ? r.cpu_time_s / result.runs : 0.0;
     f[keys::kFailedRuns] = r.failed_runs;
     f.erase(keys::kFailure);
+    addRunStatistics(e, &f);
     j[keys::kFilters].push_back(f);
   }
   return j;

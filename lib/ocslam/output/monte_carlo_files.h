@@ -17,6 +17,13 @@ namespace ocslam::output {
 nlohmann::json monteCarloJson(const nlohmann::json& study, const replay::MonteCarloResult& result,
                               int threads);
 
+/// One run's record: run, seed, the five metrics (null when failed), failed, diverged.
+nlohmann::json runRecordJson(const replay::RunRecord& r);
+/// Adds to an estimator's entry: per_run, diverged_runs, divergence_rule, median / p05 / p95 /
+/// max of the five metrics over the runs that did not fail, mean_without_diverged, and
+/// consistency (the ANEES interval, the share of steps inside it, the verdict).
+void addRunStatistics(const replay::MonteCarloEstimatorResult& e, nlohmann::json* entry);
+
 /// DIR/<estimator>_curves.csv: step,t,position_rmse_m,heading_rmse_rad,pose_nees,
 /// landmark_rmse_m,landmark_nees (RMSE over runs and mean NEES per step).
 void writeMonteCarloCurves(const std::string& dir, const replay::MonteCarloResult& result);

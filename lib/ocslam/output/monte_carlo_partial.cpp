@@ -7,6 +7,7 @@
 #include "ocslam/io/atomic_file.h"
 #include "ocslam/io/json_file.h"
 #include "ocslam/output/json_keys.h"
+#include "ocslam/output/monte_carlo_files.h"
 
 namespace ocslam::output {
 
@@ -29,13 +30,20 @@ nlohmann::json partialJson(const nlohmann::json& study, const std::string& title
   j[keys::kWallTime] = result.wall_time_s;
   j[keys::kThreads] = threads;
   j[keys::kFilters] = nlohmann::json::array();
-  for (const auto& e : result.estimators)
-    j[keys::kFilters].push_back({{keys::kName, e.name},
-                                 {keys::kCpuTime, e.cpu_time_s},
-                                 {keys::kOutliersRejected, e.outliers_rejected},
-                                 {keys::kCholeskyJitters, e.cholesky_jitters},
-                                 {keys::kFailedRuns, e.failed_runs},
-                                 {keys::kAccumulator, e.accumulator.toJson()}});
+  for (const auto& e : result.estimators) {
+    nlohmann::json per_run = nlohmann::json::array();
+    for (const replay::RunRecord& r : e.per_run) per_run.push_back(runRecordJson(r));
+    j[keys::kFilters].push_back(
+        {{keys::kName, e.name},
+         {keys::kCpuTime, e.cpu_time_s},
+         {keys::kOutliersRejected, e.outliers_rejected},
+         {keys::kCholeskyJitters, e.cholesky_jitters},
+         {keys::kFailedRuns, e.failed_runs},
+         {keys::kDivergedRuns, e.diverged_runs},
+         {keys::kPerRun, per_run},
+         {keys::kAccumulator, e.accumulator.toJson()},
+         {keys::kAccumulatorWithoutDiverged, e.accumulator_without_diverged.toJson()}});
+  }
   return j;
 }
 
@@ -110,6 +118,44 @@ Partial loadPartialFields(const std::string& path, const nlohmann::json& j) {
       throw core::InputError(path, 0,
                              e.name + ": expected scored + failed runs = the shard's " +
                                  std::to_string(p.result.runs) + " runs");
+    e.diverged_runs = field<int>(f, keys::kDivergedRuns, path, "an integer");
+    try {
+      e.accumulator_without_diverged = eval::MonteCarloAccumulator::fromJson(
+          field<nlohmann::json>(f, keys::kAccumulatorWithoutDiverged, path, "an object"));
+    } catch (const std::invalid_argument& ex) {
+      throw core::InputError(path, 0, e.name + ": " + ex.what());
+    }
+    const nlohmann::json per_run = field<nlohmann::json>(f, keys::kPerRun, path, "an array");
+    if (!per_run.is_array() || static_cast<int>(per_run.size()) != p.result.runs)
+      throw core::InputError(path, 0, e.name + ": expected one per_run record per run");
+    int failed = 0, diverged = 0;
+    for (std::size_t i = 0; i < per_run.size(); ++i) {
+      const nlohmann::json& rj = per_run[i];
+      replay::RunRecord r;
+      r.run = field<int>(rj, keys::kRun, path, "a run index");
+      if (r.run != p.result.first_run + static_cast<int>(i))
+        throw core::InputError(path, 0, e.name + ": expected per_run records in run order");
+      r.seed = field<std::uint64_t>(rj, keys::kSeed, path, "a seed");
+      r.failed = field<bool>(rj, keys::kFailed, path, "true or false");
+      r.diverged = field<bool>(rj, keys::kDiverged, path, "true or false");
+      if (!r.failed) {
+        r.errors.robot_position_rmse_m = field<double>(rj, keys::kPositionRmse, path, "a number");
+        r.errors.robot_heading_rmse_rad = field<double>(rj, keys::kHeadingRmse, path, "a number");
+        r.errors.robot_pose_nees = field<double>(rj, keys::kPoseNees, path, "a number");
+        r.errors.landmark_position_rmse_m =
+            field<double>(rj, keys::kLandmarkRmse, path, "a number");
+        r.errors.landmark_position_nees = field<double>(rj, keys::kLandmarkNees, path, "a number");
+      }
+      failed += r.failed;
+      diverged += r.diverged;
+      e.per_run.push_back(r);
+    }
+    if (failed != e.failed_runs || diverged != e.diverged_runs ||
+        e.accumulator_without_diverged.runs() + diverged != e.accumulator.runs())
+      throw core::InputError(path, 0,
+                             e.name +
+                                 ": expected per_run, failed_runs, diverged_runs and the "
+                                 "accumulators to agree");
     p.result.estimators.push_back(std::move(e));
   }
   return p;
@@ -142,7 +188,11 @@ MergedStudy mergePartials(const std::vector<std::string>& paths) {
 
   MonteCarloResult& r = m.result;
   r.runs = total;
-  for (const auto& e : first.result.estimators) r.estimators.push_back({e.name, {}, 0, 0, 0, 0});
+  for (const auto& e : first.result.estimators) {
+    MonteCarloEstimatorResult empty;
+    empty.name = e.name;
+    r.estimators.push_back(std::move(empty));
+  }
   int next = 0;  // the run ranges, in order, must tile [0, total)
   for (const Partial& p : parts) {
     if (p.study != m.study || p.title != m.title)
@@ -176,6 +226,13 @@ MergedStudy mergePartials(const std::vector<std::string>& paths) {
       dst.outliers_rejected += src.outliers_rejected;
       dst.cholesky_jitters += src.cholesky_jitters;
       dst.failed_runs += src.failed_runs;
+      dst.diverged_runs += src.diverged_runs;
+      try {
+        dst.accumulator_without_diverged.merge(src.accumulator_without_diverged);
+      } catch (const std::invalid_argument& ex) {
+        throw core::InputError(p.path, 0, src.name + ": " + ex.what());
+      }
+      dst.per_run.insert(dst.per_run.end(), src.per_run.begin(), src.per_run.end());
     }
     r.wall_time_s += p.result.wall_time_s;
     m.threads = std::max(m.threads, p.threads);

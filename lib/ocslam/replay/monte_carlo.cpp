@@ -8,12 +8,15 @@
 #include <stdexcept>
 #include <thread>
 
+#include "ocslam/eval/run_statistics.h"
 #include "ocslam/replay/evaluation.h"
 
 namespace ocslam::replay {
 namespace {
 
 struct RunOutput {
+  int run = 0;
+  std::uint64_t seed = 0;
   std::vector<eval::PerStepErrors> errors;  // per estimator
   std::vector<double> cpu;
   std::vector<long long> outliers, jitters;
@@ -64,7 +67,11 @@ MonteCarloResult runMonteCarlo(const std::function<core::Recording(std::uint64_t
   MonteCarloResult result;
   result.runs = options.runs;
   result.first_run = options.first_run;
-  for (const std::string& n : names) result.estimators.push_back({n, {}, 0, 0, 0, 0});
+  for (const std::string& n : names) {
+    MonteCarloEstimatorResult r;
+    r.name = n;
+    result.estimators.push_back(std::move(r));
+  }
 
   std::atomic<int> next{0};
   std::mutex mutex;
@@ -75,10 +82,22 @@ MonteCarloResult runMonteCarlo(const std::function<core::Recording(std::uint64_t
   auto fold = [&](RunOutput&& out) {  // called with the mutex held, in run order
     for (std::size_t e = 0; e < names.size(); ++e) {
       MonteCarloEstimatorResult& r = result.estimators[e];
-      if (out.failed[e])
-        ++r.failed_runs;  // a diverged run is counted, not averaged in
-      else
+      RunRecord record;
+      record.run = out.run;
+      record.seed = out.seed;
+      record.failed = out.failed[e];
+      if (out.failed[e]) {
+        ++r.failed_runs;  // a failed run is counted, not averaged in
+      } else {
         r.accumulator.add(out.errors[e]);
+        record.errors = eval::summarizeRun(out.errors[e]);
+        record.diverged = eval::hasDiverged(out.errors[e].pose_nees);
+        if (record.diverged)
+          ++r.diverged_runs;
+        else
+          r.accumulator_without_diverged.add(out.errors[e]);
+      }
+      r.per_run.push_back(record);
       r.cpu_time_s += out.cpu[e];
       r.outliers_rejected += out.outliers[e];
       r.cholesky_jitters += out.jitters[e];
@@ -91,8 +110,11 @@ MonteCarloResult runMonteCarlo(const std::function<core::Recording(std::uint64_t
       const int i = next.fetch_add(1);
       if (i >= options.runs) return;
       try {
-        const core::Recording rec = simulate_run(runSeed(options.seed, options.first_run + i));
+        const std::uint64_t seed = runSeed(options.seed, options.first_run + i);
+        const core::Recording rec = simulate_run(seed);
         RunOutput out;
+        out.run = options.first_run + i;
+        out.seed = seed;
         for (const std::string& n : names) {
           EstimatorRun run = runAndScore(rec, n, options.estimator);
           out.errors.push_back(std::move(run.errors));

@@ -27,9 +27,22 @@ struct MonteCarloOptions {
   std::function<void(int, int)> progress;
 };
 
+/// One run of one estimator (docs/simulation.md, "Statistics of a study").
+struct RunRecord {
+  int run = 0;                ///< run index in the study
+  std::uint64_t seed = 0;     ///< runSeed(study seed, run)
+  eval::ErrorSummary errors;  ///< this run's own averages over its steps (zero when failed)
+  bool failed = false;        ///< the numerical health checks failed (left out of everything)
+  bool diverged = false;      ///< eval::hasDiverged on its pose NEES (kept in the means)
+};
+
 struct MonteCarloEstimatorResult {
   std::string name;
-  eval::MonteCarloAccumulator accumulator;
+  eval::MonteCarloAccumulator accumulator;  ///< every run that did not fail
+  /// The runs that neither failed nor diverged (mean_without_diverged).
+  eval::MonteCarloAccumulator accumulator_without_diverged;
+  std::vector<RunRecord> per_run;  ///< in run order
+  int diverged_runs = 0;
   double cpu_time_s = 0;  ///< total over runs (thread CPU time of the estimator calls)
   long long outliers_rejected = 0;
   long long cholesky_jitters = 0;

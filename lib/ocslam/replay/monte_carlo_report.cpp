@@ -15,9 +15,40 @@ std::vector<eval::EstimatorReport> monteCarloRows(const MonteCarloResult& result
     r.cholesky_jitters = e.cholesky_jitters;
     r.failed_runs = e.failed_runs;
     r.scored = e.accumulator.runs() > 0;
+    r.has_run_statistics = true;
+    r.diverged_runs = e.diverged_runs;
+    if (r.scored) {
+      r.median_pose_nees = runDistributions(e).robot_pose_nees.median;
+      const StudyVerdict v = studyVerdict(e);
+      r.anees_inside_fraction = v.pose.inside_fraction;
+      r.consistent = v.pose.consistent;
+    }
     rows.push_back(r);
   }
   return rows;
+}
+
+RunDistributions runDistributions(const MonteCarloEstimatorResult& e) {
+  std::vector<double> pos, head, nees, lpos, lnees;
+  for (const RunRecord& r : e.per_run) {
+    if (r.failed) continue;
+    pos.push_back(r.errors.robot_position_rmse_m);
+    head.push_back(r.errors.robot_heading_rmse_rad);
+    nees.push_back(r.errors.robot_pose_nees);
+    lpos.push_back(r.errors.landmark_position_rmse_m);
+    lnees.push_back(r.errors.landmark_position_nees);
+  }
+  return {eval::distributionOf(pos), eval::distributionOf(head), eval::distributionOf(nees),
+          eval::distributionOf(lpos), eval::distributionOf(lnees)};
+}
+
+StudyVerdict studyVerdict(const MonteCarloEstimatorResult& e) {
+  StudyVerdict v;
+  const int runs = e.accumulator.runs();
+  if (runs < 1) return v;
+  v.pose = eval::aneesVerdict(e.accumulator.poseNees(), 3, runs);
+  v.landmark = eval::aneesVerdict(e.accumulator.landmarkNees(), 2, runs);
+  return v;
 }
 
 std::string monteCarloHeading(const std::string& title, int runs, std::uint64_t seed,
