@@ -60,36 +60,31 @@ ReplayResult replay(const core::Recording& recording, estimators::Estimator& est
 
   for (std::size_t k = 0; k < recording.steps.size(); ++k) {
     const core::Step& step = recording.steps[k];
-    if (!associator) {
-      if (looks_ahead) {
+    // With an associator the frame's ids are assigned here; without, the recording's are used.
+    if (associator) frame = step.observations;  // reuses the buffer's capacity
+    const std::vector<core::Observation>& observations = associator ? frame : step.observations;
+    t0 = threadCpuSeconds();
+    if (k > 0) {
+      const core::Step& prev = recording.steps[k - 1];
+      const double dt = step.t - prev.t;
+      if (looks_ahead) {  // the ids of the pose about to be reached (docs/oc-ekf.md)
         next_ids.clear();
-        for (const core::Observation& obs : step.observations) next_ids.push_back(obs.landmark_id);
-      }
-      t0 = threadCpuSeconds();
-      if (k > 0) {
-        const core::Step& prev = recording.steps[k - 1];
-        if (looks_ahead) estimator.setUpcomingLandmarkIds(next_ids);
-        estimator.propagate(prev.control, prev.Q, step.t - prev.t);
-      }
-      for (const core::Observation& obs : step.observations) estimator.observe(obs);
-      cpu += threadCpuSeconds() - t0;
-    } else {
-      frame = step.observations;  // reuses the buffer's capacity
-      t0 = threadCpuSeconds();
-      if (k > 0) {
-        const core::Step& prev = recording.steps[k - 1];
-        const double dt = step.t - prev.t;
-        next_ids.clear();
-        if (predict_next_ids && !frame.empty()) {
+        if (!associator) {
+          for (const core::Observation& obs : observations) next_ids.push_back(obs.landmark_id);
+        } else if (predict_next_ids && !frame.empty()) {
           const double ta = threadCpuSeconds();
           associator->predictIds(estimator.state(), *recording.measurement,
                                  predictRobot(estimator.state(), *recording.motion, prev, dt),
                                  frame, &next_ids);
           association_cpu += threadCpuSeconds() - ta;
         }
-        if (looks_ahead) estimator.setUpcomingLandmarkIds(next_ids);
-        estimator.propagate(prev.control, prev.Q, dt);
+        estimator.setUpcomingLandmarkIds(next_ids);
       }
+      estimator.propagate(prev.control, prev.Q, dt);
+    }
+    if (!associator) {
+      for (const core::Observation& obs : observations) estimator.observe(obs);
+    } else {
       const double ta = threadCpuSeconds();
       associator->associate(estimator.state(), *recording.measurement, frame);
       association_cpu += threadCpuSeconds() - ta;
@@ -99,9 +94,10 @@ ReplayResult replay(const core::Recording& recording, estimators::Estimator& est
         if (obs.landmark_id >= 0 && s.slotOf(obs.landmark_id) >= 0) estimator.observe(obs);
       for (const core::Observation& obs : frame)
         if (obs.landmark_id >= 0 && s.slotOf(obs.landmark_id) < 0) estimator.observe(obs);
-      cpu += threadCpuSeconds() - t0;
-      for (const core::Observation& obs : frame) result.associated_ids.push_back(obs.landmark_id);
     }
+    cpu += threadCpuSeconds() - t0;
+    if (associator)
+      for (const core::Observation& obs : frame) result.associated_ids.push_back(obs.landmark_id);
 
     const estimators::SlamState& s = estimator.state();
     result.trajectory.push_back({step.t, s.robot(), s.robotCov()});
