@@ -214,6 +214,12 @@ TEST(FailedRuns, AnEstimatorThatThrowsFailsItsRunAndTheOthersKeepTheirs) {
   const replay::EstimatorRun good = replay::runAndScore(rec, "std-ekf", {});
   EXPECT_LT(good.failure_step, 0);
   EXPECT_TRUE(good.report.scored);
+  // A single run reports the share of its steps inside the chi-square(3) 95 % band.
+  int inside = 0;
+  for (double e : good.errors.pose_nees) inside += e >= 0.2158 && e <= 9.3484;
+  EXPECT_NEAR(good.report.pose_nees_in_band_fraction,
+              static_cast<double>(inside) / good.errors.pose_nees.size(), 1e-12);
+  EXPECT_GT(good.report.pose_nees_in_band_fraction, 0.5);
 }
 
 TEST(FailedRuns, TheSmootherNeverHandsANonFiniteEstimateToCeres) {

@@ -25,6 +25,13 @@ Scenario makeScenario(const std::string& name, int loops, std::uint64_t map_seed
   };
   if (name == "table1")
     return circle(sim::CircleScenario{}, "Range-and-bearing SLAM (Table I scenario)");
+  if (name == "table1-clear") {
+    // Table I with no landmark closer than 2.5 m to the path (docs/simulation.md).
+    sim::CircleScenario sc;
+    sc.landmark_min_offset = 2.5;
+    return circle(sc,
+                  "Range-and-bearing SLAM (Table I scenario, landmarks >= 2.5 m from the path)");
+  }
   if (name == "table2")
     return circle(sim::table2Scenario(), "Bearing-only SLAM (Table II scenario)");
   if (name == "indoor") {
@@ -34,7 +41,8 @@ Scenario makeScenario(const std::string& name, int loops, std::uint64_t map_seed
     return {[sc](std::uint64_t s) { return sim::simulate(sc, s); },
             "Indoor corridor (Section VIII-A shape)"};
   }
-  throw UsageError("unknown --scenario '" + name + "' (expected table1, table2 or indoor)");
+  throw UsageError("unknown --scenario '" + name +
+                   "' (expected table1, table1-clear, table2 or indoor)");
 }
 
 int runMonteCarloStudy(MonteCarloCommand c) {

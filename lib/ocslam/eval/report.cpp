@@ -73,6 +73,15 @@ std::string formatTable(const std::string& title, const std::vector<EstimatorRep
       return r.associated ? std::to_string(r.associated_clutter) : std::string("-");
     });
   }
+  bool any_band = false;
+  for (const EstimatorReport& r : rows) any_band |= r.pose_nees_in_band_fraction >= 0;
+  if (any_band)
+    line("Steps with NEES in 95% band", [](const EstimatorReport& r) {
+      if (r.pose_nees_in_band_fraction < 0) return std::string("-");
+      char buf[32];
+      std::snprintf(buf, sizeof buf, "%.0f%%", 100.0 * r.pose_nees_in_band_fraction);
+      return std::string(buf);
+    });
   bool any_statistics = false;
   for (const EstimatorReport& r : rows) any_statistics |= r.has_run_statistics;
   if (any_statistics) {  // a Monte-Carlo study: the distribution and the verdict beside the mean

@@ -23,6 +23,9 @@ struct EstimatorReport {
   int failure_step = -1;      ///< first step that failed the numerical health checks
   std::string failure_reason;
   int failed_runs = 0;  ///< Monte-Carlo: runs with a numerical failure (left out)
+  /// A single run: the share of its scored steps whose pose NEES lies inside the two-sided 95 %
+  /// band of chi-square(3) (eval::shareInsideChiSquareBand); -1 when not computed.
+  double pose_nees_in_band_fraction = -1;
   /// Monte-Carlo statistics beyond the mean (replay/monte_carlo_report.h).
   bool has_run_statistics = false;
   double median_pose_nees = 0;       ///< median over runs of the per-run pose NEES

@@ -40,6 +40,7 @@ inline constexpr const char* kFailedRuns = "failed_runs";
 inline constexpr const char* kLandmarksMapped = "landmarks_mapped";
 
 // The statistics of a Monte-Carlo study beyond the mean (docs/outputs.md).
+inline constexpr const char* kPoseNeesInBand = "pose_nees_in_95_band_fraction";
 inline constexpr const char* kPerRun = "per_run";
 inline constexpr const char* kRun = "run";
 inline constexpr const char* kFailed = "failed";

@@ -22,6 +22,7 @@ nlohmann::json estimatorJson(const eval::EstimatorReport& r) {
   const bool pose = r.scored && r.errors.has_heading;
   j[keys::kHeadingRmse] = num(pose, r.errors.robot_heading_rmse_rad);
   j[keys::kPoseNees] = num(pose, r.errors.robot_pose_nees);
+  if (r.pose_nees_in_band_fraction >= 0) j[keys::kPoseNeesInBand] = r.pose_nees_in_band_fraction;
   j[keys::kScoredPoses] =
       r.scored ? nlohmann::json(r.errors.scored_steps) : nlohmann::json(nullptr);
   j[keys::kLandmarkRmse] = num(lm, r.errors.landmark_position_rmse_m);

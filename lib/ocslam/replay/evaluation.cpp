@@ -6,6 +6,7 @@
 #include <string>
 
 #include "ocslam/estimators/state_health.h"
+#include "ocslam/eval/run_statistics.h"
 #include "ocslam/registry/estimator_registry.h"
 
 namespace ocslam::replay {
@@ -64,6 +65,8 @@ EstimatorRun runAndScore(const core::Recording& recording, const std::string& na
   if (r.scored) {
     r.errors = eval::summarizeRun(run.errors);
     r.errors.has_heading = reference->has_heading;
+    if (r.errors.has_heading)
+      r.pose_nees_in_band_fraction = eval::shareInsideChiSquareBand(run.errors.pose_nees, 3);
   }
   r.cpu_time_s = run.result.cpu_time_s;
   if (!run.result.trajectory.empty()) r.final_pose = run.result.trajectory.back().x;
