@@ -189,10 +189,13 @@ TEST(ShardedMonteCarlo, MergedPartialsPrintExactlyTheUnshardedStudy) {
   }
   ASSERT_FALSE(tableBody(whole.output).empty());
   EXPECT_EQ(tableBody(whole.output), tableBody(merged.output));
-  for (const char* e : {"std-ekf", "oc-ekf", "oc-ukf"}) {
-    const std::string f = std::string("/") + e + "_curves.csv";
-    EXPECT_EQ(testing::readFile(dir / ("whole" + f)), testing::readFile(dir / ("merged" + f))) << e;
-  }
+  for (const char* e : {"std-ekf", "oc-ekf", "oc-ukf"})
+    for (const char* kind : {"_curves.csv", "_runs.csv"}) {  // per-step curves, per-run records
+      const std::string f = std::string("/") + e + kind;
+      ASSERT_FALSE(testing::readFile(dir / ("whole" + f)).empty()) << f;
+      EXPECT_EQ(testing::readFile(dir / ("whole" + f)), testing::readFile(dir / ("merged" + f)))
+          << f;
+    }
 
   // Overlapping, incomplete and foreign partials are refused with the file named.
   const std::string p1 = dir / "part1.json", p2 = dir / "part2.json", p3 = dir / "part3.json";

@@ -206,6 +206,31 @@ def plot_montecarlo(args):
     _save(fig, args.out, "mc_landmarks.png")
     plt.close(fig)
 
+    # Box plots of the per-run values, when the study wrote them (<estimator>_runs.csv).
+    runs = {}
+    for n in names:
+        path = os.path.join(args.curves, n + "_runs.csv")
+        if os.path.exists(path):
+            cols = read_csv(path)
+            keep = [i for i, f in enumerate(cols["failed"]) if not f]
+            runs[n] = {k: [cols[k][i] for i in keep] for k in ("robot_pose_nees",
+                                                                "robot_position_rmse_m")}
+    if runs:
+        shown = [n for n in names if n in runs and runs[n]["robot_pose_nees"]]
+        fig, (a1, a2) = plt.subplots(2, 1, figsize=(8, 7))
+        a1.boxplot([runs[n]["robot_pose_nees"] for n in shown], labels=shown, whis=(5, 95))
+        a1.set_yscale("log")
+        a1.axhline(3, color="k", linewidth=0.8, linestyle="--", label="3 (consistent)")
+        a1.axhline(chi2_quantile(0.9999, 3), color="r", linewidth=0.8, linestyle=":",
+                   label="chi-square(3) 0.9999 quantile (divergence threshold)")
+        a1.set_ylabel("robot pose NEES of each run")
+        a1.set_title(f"{title}: per-run values, {args.runs} runs (whiskers 5-95 %)")
+        a1.legend(fontsize=8)
+        a2.boxplot([runs[n]["robot_position_rmse_m"] for n in shown], labels=shown, whis=(5, 95))
+        a2.set_ylabel("robot position RMSE of each run (m)")
+        _save(fig, args.out, "mc_per_run.png")
+        plt.close(fig)
+
 
 def _wrap(a):
     return math.atan2(math.sin(a), math.cos(a))

@@ -109,6 +109,25 @@ nlohmann::json monteCarloJson(const nlohmann::json& study, const MonteCarloResul
 
 void writeMonteCarloCurves(const std::string& dir, const MonteCarloResult& result) {
   for (const auto& e : result.estimators) {
+    // The per-run records (docs/outputs.md): what the box plots of --plot show.
+    io::AtomicFile runs(dir + "/" + e.name + "_runs.csv");
+    runs.stream() << "run,seed,failed,diverged,robot_position_rmse_m,robot_heading_rmse_rad,"
+                     "robot_pose_nees,landmark_position_rmse_m,landmark_position_nees\n";
+    for (const replay::RunRecord& r : e.per_run) {
+      char line[320];
+      if (r.failed)
+        std::snprintf(line, sizeof line, "%d,%llu,1,0,,,,,\n", r.run,
+                      static_cast<unsigned long long>(r.seed));
+      else
+        std::snprintf(line, sizeof line, "%d,%llu,0,%d,%.17g,%.17g,%.17g,%.17g,%.17g\n", r.run,
+                      static_cast<unsigned long long>(r.seed), r.diverged ? 1 : 0,
+                      r.errors.robot_position_rmse_m, r.errors.robot_heading_rmse_rad,
+                      r.errors.robot_pose_nees, r.errors.landmark_position_rmse_m,
+                      r.errors.landmark_position_nees);
+      runs.stream() << line;
+    }
+    runs.commit();
+
     io::AtomicFile f(dir + "/" + e.name + "_curves.csv");
     const auto pr = e.accumulator.positionRmse(), hr = e.accumulator.headingRmse(),
                ne = e.accumulator.poseNees(), lr = e.accumulator.landmarkRmse(),
