@@ -418,8 +418,8 @@ TEST(Plots, ScriptsDrawEveryFigureOfATinyResult) {
   r = run(appPath("ocslam-montecarlo") +
           " -q --loops 1 --runs 2 --filters std-ekf --threads 1 --plot " + (dir / "mc"));
   ASSERT_EQ(r.status, 0) << r.output;
-  EXPECT_EQ(pngs(dir / "mc"),
-            (std::vector<std::string>{"mc_landmarks.png", "mc_nees.png", "mc_rmse.png"}));
+  EXPECT_EQ(pngs(dir / "mc"), (std::vector<std::string>{"mc_landmarks.png", "mc_nees.png",
+                                                        "mc_per_run.png", "mc_rmse.png"}));
   // The script reports a bad CSV with file and line (exit 2 from the script -> 1 from the app).
   testing::writeFile(dir / "replay/std-ekf.csv", "step,t,x\n0,zero,1\n");
   r = run(app::plotPython() + " " + testing::sourceDir() + "/tools/plot_ocslam.py replay --csv " +

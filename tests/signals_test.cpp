@@ -303,7 +303,7 @@ TEST(Determinism, MonteCarloCurvesAreByteIdenticalForAnySeedRepeatAndThreadCount
     if (first.empty()) {
       first = files;
       first_json = j.dump();
-      EXPECT_EQ(first.size(), 2u);
+      EXPECT_EQ(first.size(), 4u);  // curves and per-run records of each estimator
     } else {
       EXPECT_TRUE(files == first) << "curves differ";
       EXPECT_EQ(j.dump(), first_json);
