@@ -6,9 +6,11 @@
 
 #include <gtest/gtest.h>
 
+#include <boost/program_options/errors.hpp>
 #include <filesystem>
 #include <nlohmann/json.hpp>
 
+#include "ocslam/app/app_main.h"
 #include "ocslam/app/input.h"
 #include "ocslam/batch/map_reference.h"
 #include "ocslam/core/input_error.h"
@@ -215,6 +217,24 @@ TEST(ReferenceSelection, MapReferenceBeatsGpsAndMustCoverEveryStep) {
   req.map_path = dir / "short.txt";
   req.landmarks = "all";
   EXPECT_THROW(replay::selectReference(d, req), core::InputError);
+}
+
+}  // namespace
+}  // namespace ocslam
+
+namespace ocslam {
+namespace {
+
+TEST(ExitStatus, RunMainMapsEachKindOfErrorToItsStatus) {
+  using app::runMain;
+  EXPECT_EQ(runMain("t", [] { return 0; }), 0);
+  EXPECT_EQ(runMain("t", []() -> int { throw core::InputError("f.clog", 3, "expected x"); }), 2);
+  EXPECT_EQ(runMain("t", []() -> int { throw app::UsageError("bad option"); }), 2);
+  EXPECT_EQ(runMain("t", []() -> int { throw std::invalid_argument("unknown estimator"); }), 2);
+  EXPECT_EQ(runMain("t", []() -> int { throw boost::program_options::unknown_option("--x"); }), 2);
+  EXPECT_EQ(runMain("t", []() -> int { throw std::runtime_error("out.json: write error"); }), 1);
+  EXPECT_EQ(runMain("t", []() -> int { throw std::logic_error("broken invariant"); }), 3);
+  EXPECT_EQ(runMain("t", []() -> int { throw std::out_of_range("vector::at"); }), 3);
 }
 
 }  // namespace

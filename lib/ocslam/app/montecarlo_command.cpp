@@ -68,9 +68,16 @@ int runMonteCarloStudy(MonteCarloCommand c) {
   // Everything that determines the study's numbers: partials merge only if these are equal.
   namespace keys = output::keys;
   const nlohmann::json study = {
-      {keys::kScenario, c.scenario}, {keys::kRuns, total_runs}, {keys::kSeed, mc.seed},
-      {keys::kMapSeed, c.map_seed},  {"loops", c.loops},        {keys::kFilters, names},
-      {"gate", mc.estimator.gate}};
+      {keys::kScenario, c.scenario},
+      {keys::kRuns, total_runs},
+      {keys::kSeed, mc.seed},
+      {keys::kMapSeed, c.map_seed},
+      {"loops", c.loops},
+      {keys::kFilters, names},
+      {"gate", mc.estimator.gate},
+      {"gate_probability", mc.estimator.gate_probability},
+      // The health interval decides which runs fail, so it is part of the study too.
+      {"health_interval", mc.estimator.health_interval}};
   if (!c.plot_dir.empty()) {
     std::filesystem::create_directories(c.plot_dir);
     if (c.out_dir.empty()) c.out_dir = c.plot_dir;

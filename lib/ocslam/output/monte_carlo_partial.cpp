@@ -1,7 +1,11 @@
 #include "ocslam/output/monte_carlo_partial.h"
 
 #include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <limits>
 #include <stdexcept>
+#include <type_traits>
 
 #include "ocslam/core/input_error.h"
 #include "ocslam/io/atomic_file.h"
@@ -67,11 +71,45 @@ T field(const nlohmann::json& j, const char* key, const std::string& path,
   const auto it = j.find(key);
   if (it == j.end())
     throw core::InputError(path, 0, "expected \"" + std::string(key) + "\" (" + what + ")");
+  const auto bad = [&] {
+    return core::InputError(path, 0, "expected \"" + std::string(key) + "\" to be " + what);
+  };
+  // Strict: an integer field must hold an integer in range (not 1.9, not 4294967300 for an
+  // int), a number field a finite number, a flag a boolean (docs/reliability.md).
+  if constexpr (std::is_same_v<T, bool>) {
+    if (!it->is_boolean()) throw bad();
+  } else if constexpr (std::is_integral_v<T>) {
+    if (!it->is_number_integer()) throw bad();
+    if constexpr (std::is_unsigned_v<T>) {
+      if (!it->is_number_unsigned()) throw bad();
+    } else {
+      const std::int64_t v = it->get<std::int64_t>();
+      if (it->is_number_unsigned() &&
+          it->get<std::uint64_t>() > static_cast<std::uint64_t>(std::numeric_limits<T>::max()))
+        throw bad();
+      if (v < std::numeric_limits<T>::min() || v > std::numeric_limits<T>::max()) throw bad();
+    }
+  } else if constexpr (std::is_floating_point_v<T>) {
+    if (!it->is_number() || !std::isfinite(it->get<double>())) throw bad();
+  }
   try {
     return it->get<T>();
   } catch (const nlohmann::json::exception&) {
-    throw core::InputError(path, 0, "expected \"" + std::string(key) + "\" to be " + what);
+    throw bad();
   }
+}
+
+/// Refuses an estimator name from a file that could not be one (it becomes a file name of
+/// --out-dir and a table column): [a-z0-9-], 1 to 64 characters (docs/reliability.md).
+void checkEstimatorName(const std::string& name, const std::string& path) {
+  const bool ok =
+      !name.empty() && name.size() <= 64 && std::all_of(name.begin(), name.end(), [](char c) {
+        return (c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') || c == '-';
+      });
+  if (!ok)
+    throw core::InputError(path, 0,
+                           "expected estimator names of letters a-z, digits and '-', found '" +
+                               name.substr(0, 40) + "'");
 }
 
 Partial loadPartialFields(const std::string& path, const nlohmann::json& j) {
@@ -87,9 +125,10 @@ Partial loadPartialFields(const std::string& path, const nlohmann::json& j) {
   p.study = j.contains(keys::kStudy) && j[keys::kStudy].is_object()
                 ? j[keys::kStudy]
                 : throw core::InputError(path, 0, "expected a \"study\" object");
-  if (!p.study.contains(keys::kRuns) || !p.study[keys::kRuns].is_number_integer() ||
-      p.study[keys::kRuns].get<int>() < 1)
-    throw core::InputError(path, 0, "expected study.runs (the study's run count)");
+  const auto runs = p.study.find(keys::kRuns);
+  if (runs == p.study.end() || !runs->is_number_integer() || runs->get<std::int64_t>() < 1 ||
+      runs->get<std::int64_t>() > std::numeric_limits<int>::max())
+    throw core::InputError(path, 0, "expected study.runs (the study's run count, 1 or more)");
   p.title = field<std::string>(j, keys::kTitle, path, "a string");
   const nlohmann::json shard = field<nlohmann::json>(j, keys::kShard, path, "an object");
   p.result.first_run = field<int>(shard, keys::kFirstRun, path, "a run index");
@@ -99,15 +138,25 @@ Partial loadPartialFields(const std::string& path, const nlohmann::json& j) {
   p.result.step_times = field<std::vector<double>>(j, keys::kStepTimes, path, "an array of times");
   p.result.wall_time_s = field<double>(j, keys::kWallTime, path, "a number");
   p.threads = field<int>(j, keys::kThreads, path, "an integer");
+  if (p.result.wall_time_s < 0 || p.threads < 1)
+    throw core::InputError(path, 0, "expected wall_time_s >= 0 and threads >= 1");
   const nlohmann::json filters = field<nlohmann::json>(j, keys::kFilters, path, "an array");
   if (!filters.is_array()) throw core::InputError(path, 0, "expected \"filters\" to be an array");
   for (const auto& f : filters) {
     MonteCarloEstimatorResult e;
     e.name = field<std::string>(f, keys::kName, path, "a string");
+    checkEstimatorName(e.name, path);
+    for (const auto& other : p.result.estimators)
+      if (other.name == e.name)
+        throw core::InputError(path, 0,
+                               "expected each estimator once, found '" + e.name + "' twice");
     e.cpu_time_s = field<double>(f, keys::kCpuTime, path, "a number");
     e.outliers_rejected = field<long long>(f, keys::kOutliersRejected, path, "an integer");
     e.cholesky_jitters = field<long long>(f, keys::kCholeskyJitters, path, "an integer");
     e.failed_runs = field<int>(f, keys::kFailedRuns, path, "an integer");
+    if (e.cpu_time_s < 0 || e.outliers_rejected < 0 || e.cholesky_jitters < 0 || e.failed_runs < 0)
+      throw core::InputError(path, 0,
+                             e.name + ": expected non-negative times, counters and failed_runs");
     try {
       e.accumulator = eval::MonteCarloAccumulator::fromJson(
           field<nlohmann::json>(f, keys::kAccumulator, path, "an object"));
