@@ -8,6 +8,7 @@
 
 #include "ocslam/io/corner_log.h"
 #include "ocslam/sim/simulator.h"
+#include "test_recordings.h"
 #include "test_support.h"
 
 namespace ocslam {
@@ -16,14 +17,6 @@ namespace {
 using testing::appPath;
 using testing::run;
 using testing::TempDir;
-
-std::string smallRecording(const TempDir& dir) {
-  sim::CircleScenario sc;
-  sc.loops = 1;
-  const std::string path = dir / "small.clog";
-  io::writeCornerLog(sim::simulate(sc, 4), path);
-  return path;
-}
 
 TEST(ReplayApp, WritesTheDocumentedJsonAndCsv) {
   TempDir dir;

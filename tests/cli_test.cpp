@@ -18,6 +18,7 @@
 #include "ocslam/output/version.h"
 #include "ocslam/replay/reference_selection.h"
 #include "ocslam/sim/simulator.h"
+#include "test_recordings.h"
 #include "test_support.h"
 
 namespace ocslam {
@@ -29,14 +30,6 @@ using testing::TempDir;
 
 const char* const kApps[] = {"ocslam-replay",        "ocslam-montecarlo", "ocslam-map",
                              "ocslam-observability", "ocslam-simulate",   "ocslam-table"};
-
-std::string smallRecording(const TempDir& dir) {
-  sim::CircleScenario sc;
-  sc.loops = 1;
-  const std::string path = dir / "small.clog";
-  io::writeCornerLog(sim::simulate(sc, 4), path);
-  return path;
-}
 
 /// Runs `cmd` with stdout and stderr captured apart: {status, stdout, stderr}.
 struct Split {

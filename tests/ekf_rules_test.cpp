@@ -16,6 +16,7 @@
 #include "ocslam/models/range_bearing_model.h"
 #include "ocslam/models/unicycle_model.h"
 #include "ocslam/registry/estimator_registry.h"
+#include "test_recordings.h"
 
 namespace ocslam {
 namespace {
@@ -26,25 +27,6 @@ core::Observation rangeBearing(int id, double range, double bearing) {
   o.z = Eigen::Vector2d(range, bearing);
   o.R = Eigen::Vector2d(0.01, 1e-4).asDiagonal();
   return o;
-}
-
-/// A hand-made recording: unicycle odometry, range-bearing measurements, `poses` steps 1 s
-/// apart driving at 1 m/s straight along x; observations are added by the tests.
-core::Recording handMade(int poses) {
-  core::Recording rec;
-  rec.source = "hand-made";
-  rec.motion = std::make_shared<models::UnicycleModel>();
-  rec.measurement = std::make_shared<models::RangeBearingModel>();
-  rec.start_cov = Eigen::Vector3d(1e-4, 1e-4, 1e-5).asDiagonal();
-  for (int k = 0; k < poses; ++k) {
-    core::Step s;
-    s.t = k;
-    s.control = ControlVec(2);
-    s.control << 1.0, 0.0;
-    s.Q = Eigen::Vector2d(1e-4, 1e-4).asDiagonal();
-    rec.steps.push_back(s);
-  }
-  return rec;
 }
 
 // ---- the innovation gate ---------------------------------------------------------------------
@@ -79,7 +61,7 @@ Eigen::Matrix2d innovationCovariance(const estimators::Estimator& est, int id,
 }
 
 TEST(InnovationGate, RejectsBeyondTheChiSquareQuantileAndAcceptsWithin) {
-  core::Recording rec = handMade(1);
+  core::Recording rec = testing::straightLine(1);
   estimators::EstimatorOptions opt;
   opt.gate = true;
   opt.gate_probability = 0.99;  // threshold chi2_0.99(2) = 9.2103 (the table above)
@@ -122,7 +104,7 @@ TEST(InnovationGate, RejectsBeyondTheChiSquareQuantileAndAcceptsWithin) {
 }
 
 TEST(InnovationGate, EveryEstimatorRejectsAHugeInnovationOnlyWithTheGate) {
-  core::Recording rec = handMade(1);
+  core::Recording rec = testing::straightLine(1);
   for (const std::string name : {"std-ekf", "oc-ekf", "std-ukf", "oc-ukf"}) {
     SCOPED_TRACE(name);
     for (const bool gate : {true, false}) {
@@ -153,7 +135,7 @@ TEST(OcEkf, ConstrainedRobotPointSolvesItsLeastSquaresProblem) {
   // Two landmarks mapped at pose 0 from (0, 0, 0): n_L1 = (4, 0), n_L2 = (0, 3). At pose 1 the
   // robot is predicted at (1, 0); landmark 1's update moves the robot and both landmarks
   // off their nullspace entries, so the next p*_R differs from the estimate.
-  core::Recording rec = handMade(3);
+  core::Recording rec = testing::straightLine(3);
   rec.steps[0].observations = {rangeBearing(1, 4.0, 0.0), rangeBearing(2, 3.0, core::kPi / 2)};
   rec.steps[1].observations = {rangeBearing(1, 3.2, 0.05)};
   estimators::EstimatorOptions opt;

@@ -22,33 +22,15 @@
 #include "ocslam/replay/evaluation.h"
 #include "ocslam/replay/monte_carlo.h"
 #include "ocslam/sim/simulator.h"
+#include "test_recordings.h"
 #include "test_support.h"
 
 namespace ocslam {
 namespace {
 
-/// Unicycle odometry at `v` m/s straight along x from the origin, steps 1 s apart; no
-/// observations unless the test adds them.
-core::Recording straightLine(int poses, double v) {
-  core::Recording rec;
-  rec.source = "straight line";
-  rec.motion = std::make_shared<models::UnicycleModel>();
-  rec.measurement = std::make_shared<models::RangeBearingModel>();
-  rec.start_cov = Eigen::Vector3d(1e-4, 1e-4, 1e-5).asDiagonal();
-  for (int k = 0; k < poses; ++k) {
-    core::Step s;
-    s.t = k;
-    s.control = ControlVec(2);
-    s.control << v, 0.0;
-    s.Q = Eigen::Vector2d(1e-4, 1e-4).asDiagonal();
-    rec.steps.push_back(s);
-  }
-  return rec;
-}
-
 TEST(GpsScoring, AGpsFileIsInterpolatedAndScoredAtTheStepsItCovers) {
   // The estimate is exactly (k, 0) at t = k (noise-free odometry, no measurements).
-  const core::Recording rec = straightLine(4, 1.0);
+  const core::Recording rec = testing::straightLine(4, 1.0);
   testing::TempDir dir;
   testing::writeFile(dir / "gps.txt",
                      "# t x y\n"
@@ -75,7 +57,7 @@ TEST(GpsScoring, AGpsFileIsInterpolatedAndScoredAtTheStepsItCovers) {
 TEST(MapScoring, OnlyTheChosenLandmarksAreScored) {
   // Two landmarks mapped at pose 0 from the origin, at (4, 0) and (0, 5); the robot stands
   // still for a second pose. The reference puts them at (5, 0) (1 m off) and (0, 8) (3 m off).
-  core::Recording rec = straightLine(2, 0.0);
+  core::Recording rec = testing::straightLine(2, 0.0);
   core::Observation a, b;
   a.landmark_id = 1;
   a.z = Eigen::Vector2d(4.0, 0.0);
