@@ -27,8 +27,8 @@
 #include <vector>
 
 #include "ocslam/app/app_main.h"
-#include "ocslam/registry/estimator_registry.h"
 #include "ocslam/io/victoria_park_isam.h"
+#include "ocslam/registry/estimator_registry.h"
 #include "ocslam/replay/replay_engine.h"
 #include "perf_common.h"
 

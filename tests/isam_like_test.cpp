@@ -10,10 +10,10 @@
 #include <cmath>
 
 #include "ocslam/batch/map_problem.h"
-#include "ocslam/replay/map_initial_guess.h"
-#include "ocslam/registry/estimator_registry.h"
 #include "ocslam/eval/truth_metrics.h"
+#include "ocslam/registry/estimator_registry.h"
 #include "ocslam/replay/evaluation.h"
+#include "ocslam/replay/map_initial_guess.h"
 #include "ocslam/replay/replay_engine.h"
 #include "ocslam/sim/simulator.h"
 

@@ -14,16 +14,16 @@
 #include <vector>
 
 #include "ocslam/batch/map_problem.h"
-#include "ocslam/replay/map_initial_guess.h"
 #include "ocslam/batch/map_reference.h"
 #include "ocslam/core/angles.h"
-#include "ocslam/io/corner_log.h"
 #include "ocslam/core/input_error.h"
+#include "ocslam/io/corner_log.h"
 #include "ocslam/io/victoria_park_isam.h"
 #include "ocslam/models/ackermann_model.h"
 #include "ocslam/models/range_bearing_model.h"
 #include "ocslam/models/relative_pose_model.h"
 #include "ocslam/models/unicycle_model.h"
+#include "ocslam/replay/map_initial_guess.h"
 #include "ocslam/sim/simulator.h"
 #include "test_support.h"
 
@@ -195,8 +195,9 @@ TEST(MapProblem, RejectsWhatItCannotSolve) {
   EXPECT_THROW(batch::solveMap(rec, batch::deadReckoningGuess(rec), {}), std::invalid_argument);
   batch::MapOptions o;
   o.init_estimator = "no-such-filter";
-  EXPECT_THROW(replay::solveMapFromGuesses(noiseFreeRecording({Motion::kUnicycle, false, "x"}, 5), o),
-               std::invalid_argument);
+  EXPECT_THROW(
+      replay::solveMapFromGuesses(noiseFreeRecording({Motion::kUnicycle, false, "x"}, 5), o),
+      std::invalid_argument);
 }
 
 TEST(MapProblem, UnusableFilterGuessFallsBackOrFails) {

@@ -1,6 +1,6 @@
 #pragma once
 // The Ceres factors of the planar landmark-SLAM problem (docs/map.md, "Factors"), shared by the
-// batch MAP solver (map_problem.cpp) and the incremental smoother (estimators/isam_like.cpp).
+// batch MAP solver (map_problem.cpp) and the incremental smoother (batch/isam_like.cpp).
 // Internal: it includes Ceres, a private dependency of the library, so only the library's own
 // .cpp files include it.
 
@@ -14,9 +14,9 @@
 #include <string>
 
 #include "ocslam/core/angles.h"
+#include "ocslam/core/motion_model.h"
 #include "ocslam/core/pose2.h"
 #include "ocslam/core/recording.h"
-#include "ocslam/core/motion_model.h"
 #include "ocslam/models/range_bearing_model.h"
 
 namespace ocslam::batch {

@@ -13,10 +13,10 @@
 #include <string>
 #include <vector>
 
-#include "ocslam/core/pose2.h"
-#include "ocslam/core/types.h"
 #include "ocslam/core/measurement_model.h"
 #include "ocslam/core/motion_model.h"
+#include "ocslam/core/pose2.h"
+#include "ocslam/core/types.h"
 
 namespace ocslam::core {
 

@@ -27,8 +27,8 @@
 #include <Eigen/Core>
 #include <vector>
 
-#include "ocslam/core/recording.h"
 #include "ocslam/core/motion_model.h"
+#include "ocslam/core/recording.h"
 
 namespace ocslam::estimators {
 

@@ -20,8 +20,8 @@ Reference truthReference(const core::Recording& recording) {
   return r;
 }
 
-Reference gpsReference(const core::Recording& recording, const std::vector<core::PositionFix>& fixes,
-                       double max_dt, double max_gap) {
+Reference gpsReference(const core::Recording& recording,
+                       const std::vector<core::PositionFix>& fixes, double max_dt, double max_gap) {
   Reference r;
   r.kind = "gps";
   r.has_heading = false;

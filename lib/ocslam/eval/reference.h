@@ -33,8 +33,9 @@ Reference truthReference(const core::Recording& recording);
 /// Positions at the recording's step times from `fixes` (sorted by time): linear interpolation
 /// between the two fixes around t when they are at most `max_gap` s apart and one of them is
 /// within `max_dt` s of t; steps in longer gaps have no reference.
-Reference gpsReference(const core::Recording& recording, const std::vector<core::PositionFix>& fixes,
-                       double max_dt = 0.1, double max_gap = 0.5);
+Reference gpsReference(const core::Recording& recording,
+                       const std::vector<core::PositionFix>& fixes, double max_dt = 0.1,
+                       double max_gap = 0.5);
 
 /// A reference trajectory with one pose per step (a batch MAP solution) and its landmarks.
 Reference trajectoryReference(const core::Recording& recording,

@@ -5,8 +5,8 @@
 #include <string>
 #include <vector>
 
-#include "ocslam/core/recording.h"
 #include "ocslam/core/position_fix.h"
+#include "ocslam/core/recording.h"
 #include "ocslam/io/mrclam.h"
 #include "ocslam/io/victoria_park_isam.h"
 #include "ocslam/io/victoria_park_raw.h"

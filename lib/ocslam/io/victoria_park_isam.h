@@ -44,9 +44,9 @@ struct VictoriaGraphOptions {
   double start_sigma = 1e-5;
 };
 
-/// Loads the graph. Throws core::InputError "file:line: ..." on an unknown tag, a wrong field count,
-/// a non-finite number, an ODOMETRY record that does not continue the chain (its i must be the
-/// previous record's j, and j must be new), a LANDMARK record whose pose no ODOMETRY record has
+/// Loads the graph. Throws core::InputError "file:line: ..." on an unknown tag, a wrong field
+/// count, a non-finite number, an ODOMETRY record that does not continue the chain (its i must be
+/// the previous record's j, and j must be new), a LANDMARK record whose pose no ODOMETRY record has
 /// introduced, a landmark id equal to a pose id, or a noise matrix that is not positive definite.
 core::Recording loadVictoriaParkGraph(const std::string& path,
                                       const VictoriaGraphOptions& options = {});

@@ -30,7 +30,8 @@ void validateGuessNames(const batch::MapOptions& o) {
 
 }  // namespace
 
-batch::MapInitialGuess filterInitialGuess(const core::Recording& recording, const std::string& name) {
+batch::MapInitialGuess filterInitialGuess(const core::Recording& recording,
+                                          const std::string& name) {
   const auto estimator = registry::makeEstimator(name, estimators::EstimatorOptions{});
   ReplayOptions replay_options;
   const int last_step = static_cast<int>(recording.steps.size()) - 1;
@@ -60,7 +61,7 @@ batch::MapResult solveMapFromGuesses(const core::Recording& recording,
   // The requested guess first, then the fallbacks; the first usable one is solved from.
   std::vector<std::string> chain;
   chain.push_back(options.init == batch::Initialization::kFilter ? options.init_estimator
-                                                          : "dead-reckoning");
+                                                                 : "dead-reckoning");
   for (const std::string& name : options.init_fallbacks)
     if (std::find(chain.begin(), chain.end(), name) == chain.end()) chain.push_back(name);
   std::vector<std::string> rejected;
