@@ -10,6 +10,7 @@
 
 #include "ocslam/core/input_error.h"
 #include "ocslam/output/monte_carlo_partial.h"
+#include "ocslam/output/result_table.h"
 #include "ocslam/replay/monte_carlo.h"
 #include "ocslam/sim/simulator.h"
 #include "test_support.h"
@@ -100,6 +101,45 @@ TEST(HostilePartials, PartialsWithDifferentHealthIntervalsDoNotMerge) {
   } catch (const core::InputError& e) {
     EXPECT_NE(std::string(e.what()).find("same study"), std::string::npos) << e.what();
   }
+}
+
+}  // namespace
+}  // namespace ocslam
+
+namespace ocslam {
+namespace {
+
+TEST(HostileTables, NamesFromResultFilesCannotForgeRowsOrBreakTheFormats) {
+  // A replay result whose input name carries a Markdown row, a CR, quotes and LaTeX specials.
+  const std::string evil = "a|b\n| forged | row |\r\"q\",x_y&z%\\~^";
+  const nlohmann::json result = {{"input", evil},
+                                 {"reference", "truth"},
+                                 {"filters",
+                                  {{{"name", "std-ekf"},
+                                    {"robot_position_rmse_m", 1.0},
+                                    {"robot_heading_rmse_rad", 0.1},
+                                    {"robot_pose_nees", 3.0},
+                                    {"landmark_position_rmse_m", nullptr},
+                                    {"landmark_position_nees", nullptr},
+                                    {"cpu_time_s", 0.5}}}}};
+  const output::ResultTable t = output::aggregateResults({{"r.json", result}});
+  const std::string md = output::formatMarkdown(t);
+  int rows = 0;
+  for (char c : md) rows += c == '\n';
+  EXPECT_EQ(rows, 3) << md;  // header, rule, one row: no forged row
+  EXPECT_EQ(md.find('\r'), std::string::npos);
+  EXPECT_NE(md.find("a\\|b"), std::string::npos) << md;
+  const std::string csv = output::formatCsv(t);
+  rows = 0;
+  for (char c : csv) rows += c == '\n';
+  EXPECT_EQ(rows, 2) << csv;
+  EXPECT_EQ(csv.find('\r'), std::string::npos);
+  EXPECT_NE(csv.find("\"\"q\"\""), std::string::npos) << csv;  // quotes doubled inside quotes
+  const std::string tex = output::formatLatex(t);
+  EXPECT_NE(tex.find("x\\_y\\&z\\%\\textbackslash{}\\textasciitilde{}\\textasciicircum{}"),
+            std::string::npos)
+      << tex;
+  EXPECT_EQ(tex.find('\r'), std::string::npos);
 }
 
 }  // namespace

@@ -119,19 +119,47 @@ std::string exact(double v) {
   return buf;
 }
 
-std::string csvField(const std::string& s) {
-  if (s.find_first_of(",\"\n") == std::string::npos) return s;
+// Names come from the result files: each format escapes what it gives a meaning to, and no
+// control character (a newline forging a row, a CR breaking a CSV line) survives
+// (docs/reliability.md).
+std::string printable(const std::string& s) {
+  std::string out;
+  for (char c : s) out += (static_cast<unsigned char>(c) < 0x20 || c == 0x7f) ? ' ' : c;
+  return out;
+}
+
+std::string markdownCell(const std::string& raw) {
+  std::string out;
+  for (char c : printable(raw)) {
+    if (c == '|' || c == '\\')  // a cell ends at an unescaped '|'
+      out += '\\';
+    out += c;
+  }
+  return out;
+}
+
+std::string csvField(const std::string& raw) {
+  const std::string s = printable(raw);
+  if (s.find_first_of(",\"") == std::string::npos) return s;
   std::string out = "\"";
   for (char c : s) out += c == '"' ? std::string("\"\"") : std::string(1, c);
   return out + "\"";
 }
 
-std::string latexEscape(const std::string& s) {
+std::string latexEscape(const std::string& raw) {
   std::string out;
-  for (char c : s) {
-    if (c == '_' || c == '&' || c == '%' || c == '#' || c == '$' || c == '{' || c == '}')
-      out += '\\';
-    out += c;
+  for (char c : printable(raw)) {
+    if (c == '\\')
+      out += "\\textbackslash{}";
+    else if (c == '~')
+      out += "\\textasciitilde{}";
+    else if (c == '^')
+      out += "\\textasciicircum{}";
+    else {
+      if (c == '_' || c == '&' || c == '%' || c == '#' || c == '$' || c == '{' || c == '}')
+        out += '\\';
+      out += c;
+    }
   }
   return out;
 }
@@ -146,8 +174,8 @@ std::string formatMarkdown(const ResultTable& t) {
   for (std::size_t m = 0; m < tableMetrics().size(); ++m) out << "---:|";
   out << "\n";
   for (const ResultRow& r : t.rows) {
-    out << "| " << r.dataset << " | " << r.reference << " | " << r.estimator << " | " << r.runs
-        << " |";
+    out << "| " << markdownCell(r.dataset) << " | " << markdownCell(r.reference) << " | "
+        << markdownCell(r.estimator) << " | " << r.runs << " |";
     for (const MetricStats& s : r.metrics) {
       if (s.n == 0)
         out << " - |";

@@ -4,7 +4,7 @@
 
 namespace ocslam::output {
 
-/// "0.1.0" and the like; compiled in from the OCSLAM_VERSION definition (lib/CMakeLists.txt).
+/// "0.2.0" and the like; compiled in from the OCSLAM_VERSION definition (lib/CMakeLists.txt).
 const char* version();
 
 }  // namespace ocslam::output
