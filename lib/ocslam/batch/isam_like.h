@@ -15,8 +15,11 @@
 //     (42) and the augmentation (49)-(51). The graph's values follow, so the next re-solve starts
 //     from the current estimate.
 // The state (SlamState) is therefore [newest pose; landmarks] with its full joint marginal
-// covariance, exact after each re-solve. Ceres runs single-threaded here, so runs are
-// deterministic and Monte-Carlo threads can run several smoothers at once.
+// covariance, exact after each re-solve. Ceres runs single-threaded here, so Monte-Carlo
+// threads can run several smoothers at once. Two runs of the same input agree only to about
+// 1e-15 (seen from the fifth re-solve on; the cause, probably inside the sparse QR behind
+// ceres::Covariance, is not found): the smoother is not covered by the byte-identical
+// determinism promise of docs/reliability.md.
 
 #include <memory>
 #include <vector>
