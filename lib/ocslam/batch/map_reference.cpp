@@ -73,19 +73,9 @@ class ReferenceParser {
     return v;
   }
 
-  /// A number within [-limit, limit] (io/line_reader.h value ranges).
-  double bounded(std::size_t i, const char* name, double limit) const {
-    const double v = number(i, name);
-    if (!(std::abs(v) <= limit))
-      in_.fail(std::string("expected ") + name + " within +-" + shortNumber(limit) + ", found '" +
-               std::string(in_.token(i).substr(0, 40)) + "' (docs/reliability.md, value ranges)");
-    return v;
-  }
-
-  static std::string shortNumber(double v) {
-    char buf[32];
-    std::snprintf(buf, sizeof buf, "%g", v);
-    return buf;
+  /// A number within [-limit, limit] (io/line_reader.h value ranges), with LineReader's message.
+  double bounded(std::size_t i, const char* name, double limit, const char* unit) const {
+    return in_.checkRange(number(i, name), i, name, -limit, limit, unit);
   }
 
   double variance(std::size_t i, const char* name) const {
@@ -105,9 +95,9 @@ class ReferenceParser {
   void pose() {
     fields(5, "POSE t x y phi");
     ReferencePose p;
-    p.t = bounded(1, "t", io::kMaxTime);
-    p.x = core::Pose2(bounded(2, "x", io::kMaxCoordinate), bounded(3, "y", io::kMaxCoordinate),
-                      number(4, "phi"));
+    p.t = bounded(1, "t", io::kMaxTime, "s");
+    p.x = core::Pose2(bounded(2, "x", io::kMaxCoordinate, "m"),
+                      bounded(3, "y", io::kMaxCoordinate, "m"), number(4, "phi"));
     if (!(p.x(2) >= -core::kPi && p.x(2) <= core::kPi))
       in_.fail("expected phi in [-pi, pi], found " + std::string(in_.token(4)));
     if (!ref_.poses.empty() && p.t < ref_.poses.back().t)
@@ -133,8 +123,8 @@ class ReferenceParser {
     const int i = id(1);
     if (ref_.landmarks.count(i))
       in_.fail("expected each landmark id once, found " + std::to_string(i) + " again");
-    ref_.landmarks[i].p =
-        Eigen::Vector2d(bounded(2, "x", io::kMaxCoordinate), bounded(3, "y", io::kMaxCoordinate));
+    ref_.landmarks[i].p = Eigen::Vector2d(bounded(2, "x", io::kMaxCoordinate, "m"),
+                                          bounded(3, "y", io::kMaxCoordinate, "m"));
     last_landmark_ = i;
   }
 

@@ -158,7 +158,11 @@ double LineReader::nonNegative(std::size_t i, const char* name) const {
 
 double LineReader::bounded(std::size_t i, const char* name, double lo, double hi,
                            const char* unit) const {
-  const double v = number(i, name);
+  return checkRange(number(i, name), i, name, lo, hi, unit);
+}
+
+double LineReader::checkRange(double v, std::size_t i, const char* name, double lo, double hi,
+                              const char* unit) const {
   if (!(v >= lo && v <= hi)) {
     char range[96];
     std::snprintf(range, sizeof range, "%g %s and %g %s", lo, unit, hi, unit);
@@ -177,8 +181,8 @@ double LineReader::time(std::size_t i, const char* name) const {
 }
 
 double LineReader::range(std::size_t i, const char* name) const {
-  positive(i, name);  // "must be positive" for zero and negative ranges, as before
-  return bounded(i, name, kMinRange, kMaxCoordinate, "m");
+  // "must be positive" for zero and negative ranges, as before; the token is parsed once.
+  return checkRange(positive(i, name), i, name, kMinRange, kMaxCoordinate, "m");
 }
 
 double LineReader::rate(std::size_t i, const char* name) const {

@@ -51,6 +51,10 @@ class LineReader {
   double nonNegative(std::size_t i, const char* name) const;
   /// Token i as a finite double within [lo, hi] (`unit` names the unit in the message).
   double bounded(std::size_t i, const char* name, double lo, double hi, const char* unit) const;
+  /// Returns v, the value already parsed from token i, if lo <= v <= hi; otherwise fails with
+  /// "name is out of range (expected between lo and hi, found token i)".
+  double checkRange(double v, std::size_t i, const char* name, double lo, double hi,
+                    const char* unit) const;
   /// A position coordinate or offset: |v| <= kMaxCoordinate.
   double coordinate(std::size_t i, const char* name) const;
   /// A time stamp: |t| <= kMaxTime.

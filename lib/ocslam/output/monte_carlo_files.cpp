@@ -51,9 +51,14 @@ void addRunStatistics(const replay::MonteCarloEstimatorResult& e, nlohmann::json
   j[keys::kPerRun] = nlohmann::json::array();
   for (const replay::RunRecord& r : e.per_run) j[keys::kPerRun].push_back(runRecordJson(r));
   j[keys::kDivergedRuns] = e.diverged_runs;
-  j[keys::kDivergenceRule] =
-      "pose NEES above the chi-square(3) 0.9999 quantile (21.108) at more than half of the last "
-      "max(10, 5% of the) scored steps";
+  const eval::DivergenceRule rule;  // the rule replay::runMonteCarlo applies
+  char rule_text[256];
+  std::snprintf(rule_text, sizeof rule_text,
+                "pose NEES above the chi-square(%g) %g quantile (%.3f) at more than %g%% of the "
+                "last max(%d, %g%% of the) scored steps",
+                rule.dof, rule.probability, rule.threshold(), 100.0 * rule.share_above,
+                rule.min_window, 100.0 * rule.window_fraction);
+  j[keys::kDivergenceRule] = rule_text;
   const bool any = e.accumulator.runs() > 0;
   const replay::RunDistributions d = replay::runDistributions(e);
   j[keys::kMedian] = any ? quantileMetrics(d, &eval::Distribution::median) : nullptr;

@@ -69,17 +69,19 @@ void studyEstimator(const core::Recording& rec, const std::string& name,
     ObservabilityRow row;
     row.step = k;
     row.estimator = name;
-    const eval::NullspaceAnalysis a =
-        M.allFinite() ? eval::analyzeNullspace(M, tolerance) : eval::NullspaceAnalysis{};
-    if (!M.allFinite() || !a.singular_values.allFinite() || a.singular_values.size() == 0 ||
-        !(a.singular_values(0) > 0.0)) {
-      // Never print nan singular values (docs/reliability.md): the estimator diverged.
+    // Never print nan singular values (docs/reliability.md): a non-finite matrix, or one whose
+    // decomposition is not finite, means the estimator diverged.
+    const auto diverged = [&] {
       row.failure =
           "the observability matrix (54) is not finite at this step (the estimator's "
           "state diverged); later steps are not studied";
       rows->push_back(row);
-      return;
-    }
+    };
+    if (!M.allFinite()) return diverged();
+    const eval::NullspaceAnalysis a = eval::analyzeNullspace(M, tolerance);
+    if (!a.singular_values.allFinite() || a.singular_values.size() == 0 ||
+        !(a.singular_values(0) > 0.0))
+      return diverged();
     const Eigen::VectorXd& sv = a.singular_values;
     const int n = static_cast<int>(sv.size());
     row.state_dim = n;
