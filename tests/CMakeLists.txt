@@ -55,6 +55,7 @@ set(OCSLAM_APP_TESTS
   "Plots.*"
   "Interrupt.SigintStopsAMonteCarloStudyAndLeavesNoFile"
   "Interrupt.SigtermStopsAMonteCarloStudyAndLeavesNoFile"
+  "Interrupt.ASignalDuringThePlotsKeepsTheResultsAndStopsTheScript"
   "Determinism.ReplayGivesByteIdenticalJsonAndCsvAcrossRuns"
   "Determinism.MonteCarloCurvesAreByteIdenticalForAnySeedRepeatAndThreadCount")
 # app and dataset: runs an executable on a real dataset.

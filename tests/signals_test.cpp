@@ -191,6 +191,7 @@ TEST(Interrupt, ASignalWhileAnOutputIsOpenRemovesItsTemporary) {
     if (pid == 0) {
       const int fd = ::open(err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
       ::dup2(fd, STDERR_FILENO);
+      io::forgetCommittedOutputs();  // this test process wrote files before the fork
       const int code = app::runMain("signals-test", [&]() -> int {
         io::AtomicFile file(out);
         file.stream() << std::string(100000, 'x');
@@ -208,6 +209,89 @@ TEST(Interrupt, ASignalWhileAnOutputIsOpenRemovesItsTemporary) {
     EXPECT_EQ(entries(dir.path()), std::vector<std::string>{"stderr.txt"});
     EXPECT_NE(readFile(err).find("no output written"), std::string::npos);
   }
+}
+
+// The outputs of one command appear together: a signal before OutputBatch::commit() leaves none
+// of them; a signal after it keeps them all, and the message lists exactly those.
+TEST(Interrupt, AnOutputBatchCommitsTogetherAndTheMessageListsWhatIsKept) {
+  for (const bool commit_first : {false, true}) {
+    SCOPED_TRACE(commit_first ? "signal after the commit" : "signal before the commit");
+    TempDir dir;
+    const std::string err = dir / "stderr.txt";
+    const std::vector<std::string> outs = {dir / "a.json", dir / "b.csv", dir / "c.csv"};
+    const pid_t pid = ::fork();
+    ASSERT_GE(pid, 0);
+    if (pid == 0) {
+      const int fd = ::open(err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+      ::dup2(fd, STDERR_FILENO);
+      io::forgetCommittedOutputs();  // this test process wrote files before the fork
+      const int code = app::runMain("signals-test", [&]() -> int {
+        io::OutputBatch batch;
+        for (const std::string& o : outs) io::writeFileAtomically(o, "complete\n");
+        if (commit_first) batch.commit();
+        ::raise(SIGTERM);
+        return 0;
+      });
+      ::_exit(code == 0 ? 99 : code);
+    }
+    int st = 0;
+    ASSERT_EQ(::waitpid(pid, &st, 0), pid);
+    ASSERT_TRUE(WIFEXITED(st));
+    EXPECT_EQ(WEXITSTATUS(st), 128 + SIGTERM);
+    const std::string said = readFile(err);
+    if (!commit_first) {
+      EXPECT_EQ(entries(dir.path()), std::vector<std::string>{"stderr.txt"});
+      EXPECT_NE(said.find("no output written"), std::string::npos) << said;
+      continue;
+    }
+    EXPECT_EQ(entries(dir.path()),
+              (std::vector<std::string>{"a.json", "b.csv", "c.csv", "stderr.txt"}));
+    EXPECT_EQ(said.find("no output written"), std::string::npos) << said;
+    EXPECT_NE(said.find("complete before it and are kept"), std::string::npos) << said;
+    for (const std::string& o : outs) {
+      EXPECT_NE(said.find("  " + o + "\n"), std::string::npos) << o << " not listed: " << said;
+      EXPECT_EQ(readFile(o), "complete\n");
+    }
+  }
+}
+
+// A signal while the plot script runs (after the results are committed): the app stops the
+// script, which removes its unfinished figure, and lists the results it kept. The "python" here
+// is a stand-in that records its pid and sleeps, so the signal is certain to arrive mid-plot.
+TEST(Interrupt, ASignalDuringThePlotsKeepsTheResultsAndStopsTheScript) {
+  TempDir dir;
+  const std::string fake = dir / "fake-python.sh", pid_file = dir / "plot.pid";
+  testing::writeFile(
+      fake, "#!/bin/sh\n[ \"$1\" = -c ] && exit 0\necho $$ > " + pid_file + "\nexec sleep 60\n");
+  fs::permissions(fake, fs::perms::owner_all);
+  const std::string out = dir / "out";
+  fs::create_directories(out);
+  ::setenv("OCSLAM_PYTHON", fake.c_str(), 1);
+  Child child({appPath("ocslam-replay"), "--input", testing::sourceDir() + "/data/indoor.clog",
+               "--max-poses", "200", "--filters", "std-ekf,oc-ukf", "--json", out + "/r.json",
+               "--plot", out + "/plots"});
+  ::unsetenv("OCSLAM_PYTHON");
+  ASSERT_GT(child.pid(), 0);
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(30);
+  while (!fs::exists(pid_file) && std::chrono::steady_clock::now() < deadline)
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  ASSERT_TRUE(fs::exists(pid_file)) << "the plot script never started";
+  std::this_thread::sleep_for(std::chrono::milliseconds(100));  // the pid is written
+  const pid_t script = std::stoi(readFile(pid_file));
+  ASSERT_EQ(::kill(child.pid(), SIGINT), 0);
+  const int st = child.wait(20);
+  ASSERT_NE(st, -1);
+  ASSERT_TRUE(WIFEXITED(st));
+  EXPECT_EQ(WEXITSTATUS(st), 128 + SIGINT);
+  EXPECT_NE(child.err().find("complete before it and are kept"), std::string::npos) << child.err();
+  EXPECT_NE(child.err().find(out + "/r.json\n"), std::string::npos) << child.err();
+  EXPECT_NE(child.err().find(out + "/plots/std-ekf.csv"), std::string::npos) << child.err();
+  EXPECT_NE(::kill(script, 0), 0) << "the plot script is still running";
+  fs::remove(pid_file);
+  fs::remove(fake);
+  for (const std::string& e : entries(dir.path()))
+    EXPECT_EQ(e.find(".tmp"), std::string::npos) << e;
+  EXPECT_TRUE(fs::exists(out + "/r.json"));
 }
 
 // ---- determinism --------------------------------------------------------------------------

@@ -26,6 +26,7 @@ import argparse
 import csv
 import math
 import os
+import signal
 import sys
 
 # The estimators in the order of the paper's tables; others follow alphabetically.
@@ -149,11 +150,22 @@ def _legend(ax):
 
 
 def _save(fig, out, name):
+    """Writes a figure to a temporary name and renames it, so that a figure is whole or absent
+    (an interrupt raises in savefig and the finally clause removes the temporary)."""
     path = os.path.join(out, name)
-    tmp = path + f".tmp.{os.getpid()}.png"
-    fig.savefig(tmp, bbox_inches="tight")
-    os.replace(tmp, path)
+    tmp = os.path.join(out, f".ocslam-plot-{os.getpid()}-{name}")
+    try:
+        fig.savefig(tmp, bbox_inches="tight", format="png")
+        os.replace(tmp, path)
+    finally:
+        if os.path.exists(tmp):
+            os.remove(tmp)
     print(f"wrote {path}")
+
+
+def _interrupted(sig, _frame):
+    """SIGTERM and SIGHUP unwind like Ctrl-C, so that _save removes its temporary."""
+    raise KeyboardInterrupt(signal.Signals(sig).name)
 
 
 def plot_montecarlo(args):
@@ -359,6 +371,8 @@ def main(argv=None):
     r.add_argument("--time-label", default="time (s)", help="x-axis label of the t column")
     r.add_argument("estimators", nargs="*")
     args = p.parse_args(argv)
+    for sig in (signal.SIGTERM, signal.SIGHUP):
+        signal.signal(sig, _interrupted)
     if args.kind == "montecarlo" and args.runs < 1:
         p.error("--runs must be at least 1")
     try:
@@ -367,6 +381,9 @@ def main(argv=None):
     except InputError as e:
         print(f"plot_ocslam.py: {e}", file=sys.stderr)
         return 2
+    except KeyboardInterrupt:
+        print("plot_ocslam.py: interrupted; unfinished figure removed", file=sys.stderr)
+        return 130
     except Exception as e:  # a figure that could not be drawn
         print(f"plot_ocslam.py: {type(e).__name__}: {e}", file=sys.stderr)
         return 1

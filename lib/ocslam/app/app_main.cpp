@@ -1,5 +1,6 @@
 #include "ocslam/app/app_main.h"
 
+#include <spdlog/spdlog.h>
 #include <unistd.h>
 
 #include <boost/program_options/errors.hpp>
@@ -7,22 +8,39 @@
 #include <cstring>
 #include <iostream>
 
+#include "ocslam/app/plot.h"
 #include "ocslam/core/input_error.h"
 #include "ocslam/io/atomic_file.h"
 
 namespace ocslam::app {
 namespace {
 
+void say(const char* text) {
+  [[maybe_unused]] ssize_t r = ::write(STDERR_FILENO, text, std::strlen(text));
+}
+
+// Async-signal-safe only: write(2), kill(2), waitpid(2), unlink(2), _exit(2).
 void onSignal(int sig) {
-  const char* msg = sig == SIGINT   ? "\ninterrupted (SIGINT): no output written\n"
-                    : sig == SIGHUP ? "\nhung up (SIGHUP): no output written\n"
-                                    : "\nterminated (SIGTERM): no output written\n";
-  [[maybe_unused]] ssize_t r = ::write(STDERR_FILENO, msg, std::strlen(msg));
+  stopPlotScript(sig);  // it removes its own unfinished figure
   io::removeOpenTemporaries();
+  say(sig == SIGINT   ? "\ninterrupted (SIGINT): "
+      : sig == SIGHUP ? "\nhung up (SIGHUP): "
+                      : "\nterminated (SIGTERM): ");
+  // Say exactly what is on disk: nothing, or the outputs completed before the signal.
+  if (io::committedOutputCount() == 0) {
+    say("no output written\n");
+  } else {
+    say("these outputs were complete before it and are kept; nothing else was written:\n");
+    io::writeCommittedOutputs(STDERR_FILENO);
+  }
   ::_exit(128 + sig);
 }
 
 }  // namespace
+
+void logWritten(const std::vector<std::string>& paths) {
+  for (const std::string& p : paths) spdlog::info("wrote {}", p);
+}
 
 int runMain(const std::string& app_name, const std::function<int()>& body) {
   std::signal(SIGINT, onSignal);

@@ -6,6 +6,7 @@
 #include <functional>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 namespace ocslam::app {
 
@@ -24,5 +25,8 @@ struct UsageError : std::runtime_error {
 /// with the message; any other std::logic_error (a broken invariant: a bug) -> 3, said to be an
 /// internal error; anything else (std::runtime_error: files, devices, the solver) -> 1.
 int runMain(const std::string& app_name, const std::function<int()>& body);
+
+/// Logs "wrote PATH" (info, stderr) for each output of a committed io::OutputBatch.
+void logWritten(const std::vector<std::string>& paths);
 
 }  // namespace ocslam::app

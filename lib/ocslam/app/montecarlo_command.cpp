@@ -7,6 +7,7 @@
 
 #include "ocslam/app/app_main.h"
 #include "ocslam/app/plot.h"
+#include "ocslam/io/atomic_file.h"
 #include "ocslam/output/json_keys.h"
 #include "ocslam/output/monte_carlo_files.h"
 #include "ocslam/output/monte_carlo_partial.h"
@@ -105,12 +106,16 @@ int runMonteCarloStudy(MonteCarloCommand c) {
                std::to_string(end_run - 1) + " of " + std::to_string(total_runs) + "]";
   std::cout << eval::formatTable(heading, replay::monteCarloRows(result));
 
-  if (!c.json_path.empty())
-    output::writeJson(c.json_path, output::monteCarloJson(study, result, mc.threads));
-  if (!c.partial_path.empty())
-    output::writePartial(c.partial_path,
-                         output::partialJson(study, scenario.title, shard, result, mc.threads));
-  if (!c.out_dir.empty()) output::writeMonteCarloCurves(c.out_dir, result);
+  {
+    io::OutputBatch batch;  // the JSON, the partial and the curves appear together
+    if (!c.json_path.empty())
+      output::writeJson(c.json_path, output::monteCarloJson(study, result, mc.threads));
+    if (!c.partial_path.empty())
+      output::writePartial(c.partial_path,
+                           output::partialJson(study, scenario.title, shard, result, mc.threads));
+    if (!c.out_dir.empty()) output::writeMonteCarloCurves(c.out_dir, result);
+    logWritten(batch.commit());
+  }
   if (c.plot_dir.empty()) return kExitOk;
   return runPlotScript(toolsDir(),
                        {"montecarlo", "--curves", c.out_dir, "--runs", std::to_string(result.runs),

@@ -74,9 +74,11 @@ int runObservability(const ObservabilityCommand& c) {
       std::fflush(stdout);
     }
   }
+  io::OutputBatch batch;  // the CSV and the JSON appear together
   if (!c.csv_path.empty()) io::writeFileAtomically(c.csv_path, output::observabilityCsv(rows));
   if (!c.json_path.empty())
     output::writeJson(c.json_path, output::observabilityJson(c.input.path, rec, c.tolerance, rows));
+  logWritten(batch.commit());
   return kExitOk;
 }
 

@@ -5,7 +5,9 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <atomic>
 #include <cerrno>
+#include <csignal>
 #include <filesystem>
 #include <iostream>
 
@@ -16,8 +18,10 @@ extern char** environ;
 namespace ocslam::app {
 namespace {
 
+std::atomic<pid_t> g_plot_pid{0};  // the running plot script, 0 if none
+
 // Runs argv (searched in PATH); returns the exit status, or -1 if it could not be started.
-int spawnAndWait(const std::vector<std::string>& args, bool quiet) {
+int spawnAndWait(const std::vector<std::string>& args, bool quiet, bool track = false) {
   std::vector<char*> argv;
   for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
   argv.push_back(nullptr);
@@ -31,9 +35,14 @@ int spawnAndWait(const std::vector<std::string>& args, bool quiet) {
   const int rc = posix_spawnp(&pid, argv[0], &actions, nullptr, argv.data(), environ);
   posix_spawn_file_actions_destroy(&actions);
   if (rc != 0) return -1;
+  if (track) g_plot_pid.store(pid);
   int status = 0;
   while (waitpid(pid, &status, 0) < 0)
-    if (errno != EINTR) return -1;
+    if (errno != EINTR) {
+      g_plot_pid.store(0);
+      return -1;
+    }
+  g_plot_pid.store(0);
   if (WIFEXITED(status)) return WEXITSTATUS(status);
   return 128 + (WIFSIGNALED(status) ? WTERMSIG(status) : 0);
 }
@@ -69,12 +78,21 @@ int runPlotScript(const std::string& tools_dir, const std::vector<std::string>& 
   std::cerr.flush();
   std::vector<std::string> cmd = {python, script};
   cmd.insert(cmd.end(), args.begin(), args.end());
-  const int status = spawnAndWait(cmd, false);
+  const int status = spawnAndWait(cmd, false, true);
   if (status != 0) {
     std::cerr << "plotting failed: " << script << " exited with status " << status << "\n";
     return kExitFailure;
   }
   return kExitOk;
+}
+
+void stopPlotScript(int sig) {
+  const pid_t pid = g_plot_pid.load();
+  if (pid <= 0) return;
+  ::kill(pid, sig);
+  int status = 0;
+  while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+  }
 }
 
 }  // namespace ocslam::app

@@ -32,4 +32,8 @@ std::string plotPython();
 /// skipped with a note) or kExitFailure (the script failed), per the policy above.
 int runPlotScript(const std::string& tools_dir, const std::vector<std::string>& args);
 
+/// From a signal handler (async-signal-safe): passes `sig` to a running plot script and waits
+/// for it, so that it removes its unfinished figure before the app exits. No-op otherwise.
+void stopPlotScript(int sig);
+
 }  // namespace ocslam::app

@@ -49,15 +49,20 @@ int runReplay(ReplayCommand c) {
   if (ref) title += " (scored against " + ref->kind + ")";
   std::cout << eval::formatTable(title, reports);
 
-  if (!c.json_path.empty())
-    output::writeJson(c.json_path,
-                      output::replayJson(c.input.path, io::datasetFormatName(fmt), rec, ref, runs));
-  if (!c.out_dir.empty()) output::writeReplayCsvs(c.out_dir, runs, ref);
-  if (!c.tum_dir.empty()) {
-    for (const auto& run : runs) output::writeTrajectoryTum(c.tum_dir, run);
-    if (ref && !output::writeReferenceTum(c.tum_dir, rec, *ref))
-      spdlog::info("--tum: the {} reference has no headings, so no reference.tum", ref->kind);
+  {
+    io::OutputBatch batch;  // the JSON, the CSVs and the TUM files appear together
+    if (!c.json_path.empty())
+      output::writeJson(c.json_path, output::replayJson(c.input.path, io::datasetFormatName(fmt),
+                                                        rec, ref, runs));
+    if (!c.out_dir.empty()) output::writeReplayCsvs(c.out_dir, runs, ref);
+    if (!c.tum_dir.empty()) {
+      for (const auto& run : runs) output::writeTrajectoryTum(c.tum_dir, run);
+      if (ref && !output::writeReferenceTum(c.tum_dir, rec, *ref))
+        spdlog::info("--tum: the {} reference has no headings, so no reference.tum", ref->kind);
+    }
+    logWritten(batch.commit());
   }
+  // The plots read the CSVs committed above.
   if (c.plot_dir.empty()) return kExitOk;
   std::string plot_title = "Replay of " + std::filesystem::path(c.input.path).filename().string();
   if (ref) plot_title += " vs " + ref->kind;

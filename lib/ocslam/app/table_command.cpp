@@ -29,15 +29,17 @@ int merge(TableCommand& c) {
       replay::monteCarloRows(m.result));
   std::cout.flush();
   spdlog::info("merged {} partial results ({} runs)", m.partials, m.result.runs);
-  if (!c.json_path.empty())
-    output::writeJson(c.json_path, output::monteCarloJson(m.study, m.result, m.threads));
   if (!c.plot_dir.empty()) {
     std::filesystem::create_directories(c.plot_dir);
     if (c.out_dir.empty()) c.out_dir = c.plot_dir;
   }
-  if (!c.out_dir.empty()) {
-    std::filesystem::create_directories(c.out_dir);
-    output::writeMonteCarloCurves(c.out_dir, m.result);
+  if (!c.out_dir.empty()) std::filesystem::create_directories(c.out_dir);
+  {
+    io::OutputBatch batch;  // the JSON and the curves appear together
+    if (!c.json_path.empty())
+      output::writeJson(c.json_path, output::monteCarloJson(m.study, m.result, m.threads));
+    if (!c.out_dir.empty()) output::writeMonteCarloCurves(c.out_dir, m.result);
+    logWritten(batch.commit());
   }
   if (c.plot_dir.empty()) return kExitOk;
   return runPlotScript(

@@ -1,9 +1,11 @@
 #include "ocslam/io/atomic_file.h"
 
 #include <fcntl.h>
+#include <signal.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <array>
 #include <atomic>
 #include <cerrno>
@@ -42,6 +44,39 @@ void dropTemporary(const std::string& path) {
   for (std::size_t i = 0; i < kSlots; ++i)
     if (g_slot_used[i].load() && path == g_slot_path[i].data()) g_slot_used[i].store(false);
 }
+
+// Outputs already renamed onto their final names, in fixed slots so that the interrupt message
+// can list them from a signal handler. The count goes on past the slots.
+constexpr std::size_t kCommittedSlots = 64;
+std::array<std::array<char, PATH_MAX>, kCommittedSlots> g_committed_path;
+std::atomic<std::size_t> g_committed_count{0};
+
+void recordCommitted(const std::string& path) {
+  const std::size_t i = g_committed_count.load();
+  if (i < kCommittedSlots) {
+    const std::size_t n = std::min(path.size(), std::size_t{PATH_MAX - 1});
+    std::memcpy(g_committed_path[i].data(), path.data(), n);
+    g_committed_path[i][n] = '\0';
+  }
+  g_committed_count.store(i + 1);
+}
+
+// Blocks the interrupt signals while it exists, so that a batch's renames are not split.
+class InterruptsHeld {
+ public:
+  InterruptsHeld() {
+    sigset_t set;
+    sigemptyset(&set);
+    for (int sig : {SIGINT, SIGTERM, SIGHUP}) sigaddset(&set, sig);
+    pthread_sigmask(SIG_BLOCK, &set, &old_);
+  }
+  ~InterruptsHeld() { pthread_sigmask(SIG_SETMASK, &old_, nullptr); }
+  InterruptsHeld(const InterruptsHeld&) = delete;
+  InterruptsHeld& operator=(const InterruptsHeld&) = delete;
+
+ private:
+  sigset_t old_;
+};
 
 // The open batch, if any: (temporary, final) pairs waiting for their rename.
 bool g_batch_open = false;
@@ -161,6 +196,8 @@ void AtomicFile::commit() {
   if (closed != 0) throw std::runtime_error(path_ + ": write error (" + errnoText(errno) + ")");
   if (tmp_.empty()) {  // written in place
     committed_ = true;
+    std::lock_guard<std::mutex> lock(g_mutex);
+    recordCommitted(path_);
     return;
   }
   std::lock_guard<std::mutex> lock(g_mutex);
@@ -173,6 +210,7 @@ void AtomicFile::commit() {
     throw std::runtime_error(path_ + ": cannot rename the temporary output into place (" +
                              errnoText(errno) + ")");
   dropTemporary(tmp_);
+  recordCommitted(path_);
   committed_ = true;
 }
 
@@ -195,12 +233,17 @@ OutputBatch::~OutputBatch() {
 
 std::vector<std::string> OutputBatch::commit() {
   std::lock_guard<std::mutex> lock(g_mutex);
+  // An interrupt waits until every rename is done: the batch appears whole, never in part. (A
+  // failing rename, e.g. a full directory, can still leave the earlier ones done; the error
+  // names the output it failed on.)
+  const InterruptsHeld held;
   std::vector<std::string> done;
   for (const auto& [tmp, target] : g_batch) {
     if (std::rename(tmp.c_str(), target.c_str()) != 0)
       throw std::runtime_error(target + ": cannot rename the temporary output into place (" +
                                errnoText(errno) + ")");
     dropTemporary(tmp);
+    recordCommitted(target);
     done.push_back(target);
   }
   g_batch.clear();
@@ -212,6 +255,28 @@ void writeFileAtomically(const std::string& path, const std::string& content) {
   AtomicFile f(path);
   f.stream() << content;
   f.commit();
+}
+
+std::size_t committedOutputCount() { return g_committed_count.load(); }
+
+void forgetCommittedOutputs() {
+  std::lock_guard<std::mutex> lock(g_mutex);
+  g_committed_count.store(0);
+}
+
+std::size_t writeCommittedOutputs(int fd) {
+  const std::size_t count = g_committed_count.load();
+  for (std::size_t i = 0; i < count && i < kCommittedSlots; ++i) {
+    const char* p = g_committed_path[i].data();
+    [[maybe_unused]] ssize_t r = ::write(fd, "  ", 2);
+    r = ::write(fd, p, std::strlen(p));
+    r = ::write(fd, "\n", 1);
+  }
+  if (count > kCommittedSlots) {
+    constexpr char more[] = "  ... and more\n";
+    [[maybe_unused]] ssize_t r = ::write(fd, more, sizeof more - 1);
+  }
+  return count;
 }
 
 void removeOpenTemporaries() {

@@ -66,6 +66,15 @@ class OutputBatch {
 void registerInputPath(const std::string& path);
 /// Writes `content` to `path` atomically.
 void writeFileAtomically(const std::string& path, const std::string& content);
+/// Writes one line "  PATH" per output renamed onto its final name so far in this process (the
+/// first 64) and returns their count. Async-signal-safe: the interrupt message lists what was
+/// complete before the signal.
+std::size_t writeCommittedOutputs(int fd);
+/// How many outputs have been renamed onto their final names so far (async-signal-safe).
+std::size_t committedOutputCount();
+/// Forgets the outputs committed so far, for a process that runs several commands in turn (the
+/// tests); an app runs one command and never needs it.
+void forgetCommittedOutputs();
 /// Removes every temporary file still open (called from signal handlers' exit path).
 void removeOpenTemporaries();
 
