@@ -42,6 +42,10 @@ int main(int argc, char** argv) {
         "max-iterations", po::value(&opt.max_iterations)->default_value(opt.max_iterations),
         "Levenberg-Marquardt iteration limit")(
         "threads", po::value(&opt.num_threads)->default_value(1), "Ceres threads");
+    cli.range("robot", app::Cli::between(1, 5))
+        .range("robust-scale", app::Cli::positive())
+        .range("max-iterations", app::Cli::atLeast(1))
+        .range("threads", app::Cli::between(1, 1024));
     if (!cli.parse(argc, argv)) return app::kExitOk;
     if (c.input.path.empty()) throw app::UsageError("--input is required");
     return app::runMap(c);

@@ -58,6 +58,10 @@ int main(int argc, char** argv) {
         "plot", po::value(&c.plot_dir)->value_name("DIR"),
         "draw NEES/RMSE figures into DIR (tools/plot_ocslam.py; needs python3-matplotlib, else "
         "a note; writes the curves there unless -o)");
+    cli.range("runs", app::Cli::atLeast(1))
+        .range("loops", app::Cli::atLeast(1))
+        .range("threads", app::Cli::between(1, 1024))
+        .range("health-interval", app::Cli::atLeast(0));
     if (!cli.parse(argc, argv)) return app::kExitOk;
     return app::runMonteCarloStudy(c);
   });

@@ -64,6 +64,11 @@ int main(int argc, char** argv) {
         "probability of the gate's chi-square quantile")(
         "health-interval", po::value(&est.health_interval)->default_value(est.health_interval),
         "full PSD test of the covariance every N steps (cheap checks every step; 0: cheap only)");
+    cli.range("gps-max-dt", app::Cli::positive())
+        .range("gps-max-gap", app::Cli::positive())
+        .range("robot", app::Cli::between(1, 5))
+        .range("gate-probability", app::Cli::probability())
+        .range("health-interval", app::Cli::atLeast(0));
     if (!cli.parse(argc, argv)) return app::kExitOk;
     if (c.input.path.empty()) throw app::UsageError("--input is required");
     return app::runReplay(c);

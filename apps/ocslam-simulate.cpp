@@ -32,6 +32,10 @@ int main(int argc, char** argv) {
         "seed of the landmark map (default 1)")("dt", po::value<double>()->value_name("T"),
                                                 "seconds between poses (default 1)")(
         "no-noise", "exact odometry and measurements (the noise sigmas are still written)");
+    cli.range("loops", app::Cli::atLeast(1))
+        .range("landmarks", app::Cli::atLeast(1))
+        .range("known", app::Cli::atLeast(0))
+        .range("dt", app::Cli::positive());
     if (!cli.parse(argc, argv)) return app::kExitOk;
     const auto& vm = cli.values();
     if (vm.count("loops")) c.loops = vm["loops"].as<int>();

@@ -39,9 +39,24 @@ class Cli {
   /// A hidden alias: `old_spelling` (e.g. "-j", "--csv-dir") is read as `new_spelling`.
   Cli& alias(const std::string& old_spelling, const std::string& new_spelling);
 
+  /// The values a numeric option accepts, checked by parse() whenever the option is given (and
+  /// for its default): [lo, hi], with either end open. Integers and doubles alike.
+  struct Range {
+    double lo, hi;
+    bool lo_open = false, hi_open = false;
+    std::string text;  ///< what is expected, e.g. "> 0"
+  };
+  static Range atLeast(double lo);             ///< [lo, inf)
+  static Range positive();                     ///< (0, inf)
+  static Range between(double lo, double hi);  ///< [lo, hi]
+  static Range probability();                  ///< (0, 1)
+  Cli& range(const std::string& option, Range r);
+
   /// Parses argv; prints --help or --version to stdout and returns false for them. Otherwise
   /// sets up logging (spdlog to stderr; warnings only with -q, debug with -v) and returns
-  /// true. Bad usage throws (runMain: exit status 2).
+  /// true. Bad usage throws (runMain: exit status 2), and so does, for every option given: an
+  /// empty value (`--json ""`), a negative number for an unsigned option (`--seed -1`, which
+  /// would wrap), a number that is not finite, and a value outside its range().
   bool parse(int argc, char** argv);
 
   bool given(const std::string& name) const;  ///< given on the command line (not a default)
@@ -51,6 +66,7 @@ class Cli {
 
  private:
   std::vector<std::string> rewriteAliases(int argc, char** argv) const;
+  void checkValues(const boost::program_options::parsed_options& parsed) const;
 
   std::string app_, synopsis_;
   boost::program_options::options_description shared_{"Common options"};
@@ -59,7 +75,7 @@ class Cli {
   boost::program_options::positional_options_description positional_;
   std::map<std::string, std::string> aliases_;
   boost::program_options::variables_map vm_;
-  int* max_poses_ = nullptr;
+  std::map<std::string, Range> ranges_;
 };
 
 }  // namespace ocslam::app

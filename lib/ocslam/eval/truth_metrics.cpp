@@ -208,8 +208,16 @@ MonteCarloAccumulator MonteCarloAccumulator::fromJson(const nlohmann::json& j) {
     const auto it = j["sums"].find(kSumNames[i]);
     if (it == j["sums"].end() || !it->is_array() || it->size() != n)
       throw std::invalid_argument(name + ": expected an array of " + std::to_string(n) + " sums");
-    for (std::size_t k = 0; k < n; ++k)
-      sums[i]->push_back(sumFromJson((*it)[k], name + "[" + std::to_string(k) + "]"));
+    for (std::size_t k = 0; k < n; ++k) {
+      const std::string where = name + "[" + std::to_string(k) + "]";
+      sums[i]->push_back(sumFromJson((*it)[k], where));
+      // Sums of squares and of NEES: a negative or non-finite one is not a study's.
+      const double v = sums[i]->back().value();
+      if (!(std::isfinite(v) && v >= 0.0))
+        throw std::invalid_argument(where +
+                                    ": expected a finite, non-negative sum (of squares "
+                                    "or NEES values)");
+    }
   }
   if (!j.contains("landmark_runs") || !j["landmark_runs"].is_array() ||
       j["landmark_runs"].size() != n)

@@ -1,5 +1,6 @@
 #include "ocslam/output/result_table.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -33,6 +34,32 @@ std::string datasetLabel(const nlohmann::json& j) {
   while (input.size() > 1 && input.back() == '/') input.pop_back();
   const std::string name = std::filesystem::path(input).filename().string();
   return name.empty() ? input : name;
+}
+
+}  // namespace
+
+namespace {
+
+// The mean and the sample standard deviation of finite numbers, finite whatever their size:
+// computed on the numbers scaled by a power of two (exact) near the largest magnitude, so that
+// neither the sum of values near 1.8e308 nor the squares of large deviations overflow.
+void meanAndStd(const std::vector<double>& v, double* mean, double* std) {
+  double largest = 0;
+  for (double x : v) largest = std::max(largest, std::abs(x));
+  const int e = largest > 0 ? std::ilogb(largest) : 0;
+  ExactSum sum;
+  for (double x : v) sum.add(std::scalbn(x, -e));
+  const double n = static_cast<double>(v.size());
+  const double scaled_mean = sum.value() / n;
+  *mean = std::scalbn(scaled_mean, e);
+  *std = 0;
+  if (v.size() < 2) return;
+  ExactSum sq;
+  for (double x : v) {
+    const double d = std::scalbn(x, -e) - scaled_mean;
+    sq.add(d * d);
+  }
+  *std = std::scalbn(std::sqrt(sq.value() / (n - 1)), e);
 }
 
 }  // namespace
@@ -76,9 +103,10 @@ ResultTable aggregateResults(const std::vector<std::pair<std::string, nlohmann::
       for (std::size_t m = 0; m < metrics.size(); ++m) {
         const auto it = f.find(metrics[m].key);
         if (it == f.end() || it->is_null()) continue;
-        if (!it->is_number())
-          throw core::InputError(path, 0,
-                                 name + ": expected \"" + metrics[m].key + "\" to be a number");
+        // Every metric of the table (RMSE, NEES, CPU time) is a non-negative number.
+        if (!it->is_number() || !(it->get<double>() >= 0.0))
+          throw core::InputError(
+              path, 0, name + ": expected \"" + metrics[m].key + "\" to be a non-negative number");
         accs[r].values[m].push_back(it->get<double>());
       }
     }
@@ -90,14 +118,7 @@ ResultTable aggregateResults(const std::vector<std::pair<std::string, nlohmann::
       MetricStats& s = t.rows[r].metrics[m];
       s.n = static_cast<int>(v.size());
       if (s.n == 0) continue;
-      ExactSum sum;
-      for (double x : v) sum.add(x);
-      s.mean = sum.value() / s.n;
-      if (s.n >= 2) {
-        ExactSum sq;
-        for (double x : v) sq.add((x - s.mean) * (x - s.mean));
-        s.std = std::sqrt(sq.value() / (s.n - 1));
-      }
+      meanAndStd(v, &s.mean, &s.std);
     }
   return t;
 }
