@@ -56,6 +56,7 @@ set(OCSLAM_APP_TESTS
   "Interrupt.SigintStopsAMonteCarloStudyAndLeavesNoFile"
   "Interrupt.SigtermStopsAMonteCarloStudyAndLeavesNoFile"
   "Interrupt.ASignalDuringThePlotsKeepsTheResultsAndStopsTheScript"
+  "HostileApps.*"
   "Determinism.ReplayGivesByteIdenticalJsonAndCsvAcrossRuns"
   "Determinism.MonteCarloCurvesAreByteIdenticalForAnySeedRepeatAndThreadCount")
 # app and dataset: runs an executable on a real dataset.

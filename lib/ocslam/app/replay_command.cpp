@@ -17,6 +17,7 @@ namespace ocslam::app {
 int runReplay(ReplayCommand c) {
   if (c.estimator.health_interval < 0) throw UsageError("--health-interval must be >= 0");
   if (!c.reference.map_path.empty()) io::registerInputPath(c.reference.map_path);
+  c.reference.input_truncated = c.input.max_poses > 0;
   if (!c.reference.gps_path.empty() && c.reference.gps_path != "dataset")
     io::registerInputPath(c.reference.gps_path);
   const io::DatasetFormat fmt = inputFormat(c.input);

@@ -95,6 +95,7 @@ class ReferenceParser {
   void pose() {
     fields(5, "POSE t x y phi");
     ReferencePose p;
+    p.line = in_.lineNumber();
     p.t = bounded(1, "t", io::kMaxTime, "s");
     p.x = core::Pose2(bounded(2, "x", io::kMaxCoordinate, "m"),
                       bounded(3, "y", io::kMaxCoordinate, "m"), number(4, "phi"));

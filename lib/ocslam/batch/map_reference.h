@@ -29,6 +29,7 @@ struct ReferencePose {
   double t = 0.0;
   core::Pose2 x = core::Pose2::Zero();
   std::optional<Eigen::Matrix3d> cov;  ///< [x, y, phi] marginal covariance, if written
+  int line = 0;                        ///< its line in the file read (0: not read from a file)
 };
 
 struct ReferenceLandmark {

@@ -1,5 +1,8 @@
 #include "ocslam/replay/reference_selection.h"
 
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
 #include <stdexcept>
 
 #include "ocslam/batch/map_reference.h"
@@ -9,13 +12,32 @@
 namespace ocslam::replay {
 namespace {
 
+std::string timeText(double t) {
+  char buf[40];
+  std::snprintf(buf, sizeof buf, "%.10g", t);
+  return buf;
+}
+
 eval::Reference mapReference(const core::Recording& rec, const ReferenceRequest& request) {
   const batch::MapReference ref = batch::loadMapReference(request.map_path);
-  if (ref.poses.size() < rec.steps.size())
+  if (ref.poses.size() < rec.steps.size() ||
+      (!request.input_truncated && ref.poses.size() != rec.steps.size()))
     throw core::InputError(request.map_path, 0,
                            "expected " + std::to_string(rec.steps.size()) +
-                               " POSE records (one per step of the input), found " +
-                               std::to_string(ref.poses.size()));
+                               " POSE records (one per step of the input" +
+                               (request.input_truncated ? std::string(", or more") : "") +
+                               "), found " + std::to_string(ref.poses.size()));
+  // The reference must be this recording's: its POSE times are the steps' times (ocslam-map
+  // writes them with 17 digits). A reference of another recording, or of a shifted clock, is
+  // refused instead of being scored against.
+  for (std::size_t k = 0; k < rec.steps.size(); ++k) {
+    const double t = rec.steps[k].t, tr = ref.poses[k].t;
+    if (std::abs(tr - t) > 1e-9 * std::max(1.0, std::abs(t)))
+      throw core::InputError(request.map_path, ref.poses[k].line,
+                             "expected POSE t = " + timeText(t) + " (step " + std::to_string(k) +
+                                 " of the input), found t = " + timeText(tr) +
+                                 ": the reference belongs to another recording");
+  }
   const std::string& landmarks = request.landmarks;
   if (landmarks != "known" && landmarks != "all" && landmarks != "auto")
     throw std::invalid_argument("--landmarks must be known, all or auto");
