@@ -81,6 +81,8 @@ eval::PerStepErrors randomRun(std::mt19937_64& rng, std::size_t n) {
     r.position_sq.push_back(e(rng) * 1e-3);
     r.heading_sq.push_back(e(rng) * 1e-5);
     r.pose_nees.push_back(e(rng) * 3);
+    r.position_var.push_back(e(rng) * 1e-3);
+    r.heading_var.push_back(e(rng) * 1e-5);
     const int c = k % 5 == 0 ? 0 : 1 + static_cast<int>(k % 3);
     r.landmark_count.push_back(c);
     r.landmark_sq.push_back(c ? e(rng) * 1e-2 : 0.0);
@@ -107,13 +109,24 @@ TEST(MonteCarloAccumulator, MergedShardsAndJsonRoundTripGiveTheSameBits) {
   EXPECT_EQ(merged.poseNees(), all.poseNees());
   EXPECT_EQ(merged.landmarkRmse(), all.landmarkRmse());
   EXPECT_EQ(merged.landmarkNees(), all.landmarkNees());
+  EXPECT_EQ(merged.positionSigma(), all.positionSigma());
+  EXPECT_EQ(merged.headingSigma(), all.headingSigma());
   const auto s1 = merged.summary(), s2 = all.summary();
   EXPECT_EQ(s1.robot_position_rmse_m, s2.robot_position_rmse_m);
   EXPECT_EQ(s1.landmark_position_nees, s2.landmark_position_nees);
+  EXPECT_EQ(s1.robot_position_sigma_m, s2.robot_position_sigma_m);
+  EXPECT_EQ(s1.robot_heading_sigma_rad, s2.robot_heading_sigma_rad);
+  EXPECT_GT(s1.robot_heading_sigma_rad, 0.0);
 
   auto bad = a.toJson();
   bad["landmark_runs"].erase(0);
   EXPECT_THROW(eval::MonteCarloAccumulator::fromJson(bad), std::invalid_argument);
+  auto no_variances = a.toJson();  // an accumulator of before the predicted sigmas
+  no_variances["sums"].erase("heading_var");
+  EXPECT_THROW(eval::MonteCarloAccumulator::fromJson(no_variances), std::invalid_argument);
+  eval::PerStepErrors unscored_variances = randomRun(rng, 40);
+  unscored_variances.position_var.clear();
+  EXPECT_THROW(merged.add(unscored_variances), std::invalid_argument);
   eval::MonteCarloAccumulator shorter;
   shorter.add(randomRun(rng, 39));
   EXPECT_THROW(merged.merge(shorter), std::invalid_argument);

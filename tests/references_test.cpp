@@ -67,6 +67,44 @@ TEST(ReferenceScorer, ScoresOnlyStepsWithAReferenceAndOnlyTheChosenLandmarks) {
   EXPECT_NEAR(e.landmark_position_rmse_m, 1.0, 1e-12);
 }
 
+TEST(ReferenceScorer, PredictedSigmasAreTheRootMeanOfTheOwnVariancesLikeTheRmse) {
+  eval::Reference ref;
+  ref.kind = "truth";
+  ref.poses = {core::Pose2(0, 0, 0), core::Pose2(1, 0, 0), core::Pose2(2, 0, 0)};
+  ref.valid = {1, 0, 1};
+  const auto state = [](double pxx, double pyy, double pphi) {
+    return estimators::SlamState(core::Pose2(0, 0, 0),
+                                 Eigen::Vector3d(pxx, pyy, pphi).asDiagonal().toDenseMatrix());
+  };
+  // Position variances trace(P_xy) = 4 at both scored steps, heading variances 0.01 and 0.04;
+  // the unscored step 1 must not count.
+  const estimators::SlamState s0 = state(1, 3, 0.01), s1 = state(100, 100, 1),
+                              s2 = state(2, 2, 0.04);
+  eval::ReferenceScorer a(ref);
+  a.score(0, s0);
+  a.score(1, s1);
+  a.score(2, s2);
+  const eval::ErrorSummary e = eval::summarizeRun(a.errors());
+  EXPECT_NEAR(e.robot_position_sigma_m, 2.0, 1e-12);
+  EXPECT_NEAR(e.robot_heading_sigma_rad, std::sqrt(0.025), 1e-12);  // not (0.1 + 0.2) / 2
+
+  // Over runs: per step the root of the mean variance over runs, then the mean over steps,
+  // as the Monte-Carlo RMSE. Run d has heading variances 0.09 and 0.04 (and its own step 1).
+  ref.valid = {1, 1, 1};
+  eval::ReferenceScorer c(ref), d(ref);
+  for (auto* scorer : {&c, &d}) {
+    scorer->score(0, scorer == &c ? s0 : state(1, 3, 0.09));
+    scorer->score(1, scorer == &c ? s0 : state(1, 3, 0.01));
+    scorer->score(2, s2);
+  }
+  eval::MonteCarloAccumulator acc;
+  acc.add(c.errors());
+  acc.add(d.errors());
+  const eval::ErrorSummary m = acc.summary();
+  EXPECT_NEAR(m.robot_position_sigma_m, 2.0, 1e-12);
+  EXPECT_NEAR(m.robot_heading_sigma_rad, (std::sqrt(0.05) + 0.1 + 0.2) / 3, 1e-12);
+}
+
 TEST(RealDatasetReplay, VictoriaParkRawExcerptAgainstGps) {
   if (!testing::datasetAvailable("victoria_park_raw/vp_laser_trees.txt")) GTEST_SKIP();
   testing::TempDir dir;

@@ -21,8 +21,9 @@ ReferenceScorer::ReferenceScorer(const Reference& reference)
     for (const auto& [id, p] : ref_.landmarks) ids_.push_back(id);
   const std::size_t n = ref_.poses.size();
   errors_.valid.reserve(n);
-  for (auto* v : {&errors_.position_sq, &errors_.heading_sq, &errors_.pose_nees,
-                  &errors_.landmark_sq, &errors_.landmark_nees})
+  for (auto* v :
+       {&errors_.position_sq, &errors_.heading_sq, &errors_.pose_nees, &errors_.position_var,
+        &errors_.heading_var, &errors_.landmark_sq, &errors_.landmark_nees})
     v->reserve(n);
   errors_.landmark_count.reserve(n);
 }
@@ -30,14 +31,21 @@ ReferenceScorer::ReferenceScorer(const Reference& reference)
 void ReferenceScorer::score(int step, const estimators::SlamState& state) {
   if (step < 0 || step >= static_cast<int>(ref_.poses.size()))
     throw std::out_of_range("no reference pose for this step");
-  double psq = 0, hsq = 0, nees = 0;
+  double psq = 0, hsq = 0, nees = 0, pvar = 0, hvar = 0;
   const bool valid = ref_.validAt(step);
-  if (valid) poseErrors(ref_.poses[step], state.robot(), state.robotCov(), &psq, &hsq, &nees);
-  if (!ref_.has_heading) hsq = nees = 0;
+  if (valid) {
+    const Eigen::Matrix3d P = state.robotCov();
+    poseErrors(ref_.poses[step], state.robot(), P, &psq, &hsq, &nees);
+    pvar = P(0, 0) + P(1, 1);
+    hvar = P(2, 2);
+  }
+  if (!ref_.has_heading) hsq = nees = hvar = 0;
   errors_.valid.push_back(valid ? 1 : 0);
   errors_.position_sq.push_back(psq);
   errors_.heading_sq.push_back(hsq);
   errors_.pose_nees.push_back(nees);
+  errors_.position_var.push_back(pvar);
+  errors_.heading_var.push_back(hvar);
   double lsq = 0, lnees = 0;
   int count = 0;
   for (int id : ids_) {
@@ -59,13 +67,15 @@ ErrorSummary summarizeRun(const PerStepErrors& e) {
   ErrorSummary s;
   const std::size_t n = e.size();
   if (n == 0) return s;
-  double p = 0, h = 0, ne = 0, l = 0, ln = 0;
+  double p = 0, h = 0, ne = 0, l = 0, ln = 0, pv = 0, hv = 0;
   std::size_t lk = 0, pk = 0;
   for (std::size_t k = 0; k < n; ++k) {
     if (e.valid.empty() || e.valid[k]) {
       p += e.position_sq[k];
       h += e.heading_sq[k];
       ne += e.pose_nees[k];
+      pv += e.position_var[k];
+      hv += e.heading_var[k];
       ++pk;
     }
     if (e.landmark_count[k] > 0) {
@@ -79,6 +89,8 @@ ErrorSummary summarizeRun(const PerStepErrors& e) {
     s.robot_position_rmse_m = std::sqrt(p / pk);
     s.robot_heading_rmse_rad = std::sqrt(h / pk);
     s.robot_pose_nees = ne / pk;
+    s.robot_position_sigma_m = std::sqrt(pv / pk);
+    s.robot_heading_sigma_rad = std::sqrt(hv / pk);
   }
   s.has_landmarks = lk > 0;
   if (lk) {
@@ -91,17 +103,22 @@ ErrorSummary summarizeRun(const PerStepErrors& e) {
 void MonteCarloAccumulator::add(const PerStepErrors& run) {
   const std::size_t n = run.size();
   if (runs_ == 0) {
-    for (auto* v : {&pos_sq_, &head_sq_, &nees_, &lm_sq_, &lm_nees_}) v->assign(n, ExactSum());
+    for (auto* v : {&pos_sq_, &head_sq_, &nees_, &lm_sq_, &lm_nees_, &pos_var_, &head_var_})
+      v->assign(n, ExactSum());
     lm_runs_.assign(n, 0);
   } else if (n != pos_sq_.size()) {
     throw std::invalid_argument("Monte-Carlo runs must have the same number of steps");
   }
   for (char v : run.valid)
     if (!v) throw std::invalid_argument("Monte-Carlo runs need a reference pose at every step");
+  if (run.position_var.size() != n || run.heading_var.size() != n)
+    throw std::invalid_argument("Monte-Carlo runs need the predicted variances at every step");
   for (std::size_t k = 0; k < n; ++k) {
     pos_sq_[k].add(run.position_sq[k]);
     head_sq_[k].add(run.heading_sq[k]);
     nees_[k].add(run.pose_nees[k]);
+    pos_var_[k].add(run.position_var[k]);
+    head_var_[k].add(run.heading_var[k]);
     if (run.landmark_count[k] > 0) {
       lm_sq_[k].add(run.landmark_sq[k]);
       lm_nees_[k].add(run.landmark_nees[k]);
@@ -124,6 +141,8 @@ void MonteCarloAccumulator::merge(const MonteCarloAccumulator& other) {
     pos_sq_[k].add(other.pos_sq_[k]);
     head_sq_[k].add(other.head_sq_[k]);
     nees_[k].add(other.nees_[k]);
+    pos_var_[k].add(other.pos_var_[k]);
+    head_var_[k].add(other.head_var_[k]);
     lm_sq_[k].add(other.lm_sq_[k]);
     lm_nees_[k].add(other.lm_nees_[k]);
     lm_runs_[k] += other.lm_runs_[k];
@@ -171,8 +190,9 @@ ExactSum sumFromJson(const nlohmann::json& j, const std::string& what) {
   return ExactSum::fromParts(v, special, has_special);
 }
 
-const char* const kSumNames[] = {"position_sq", "heading_sq", "pose_nees", "landmark_sq",
-                                 "landmark_nees"};
+const char* const kSumNames[] = {"position_sq",   "heading_sq",   "pose_nees",  "landmark_sq",
+                                 "landmark_nees", "position_var", "heading_var"};
+constexpr int kSums = 7;
 
 }  // namespace
 
@@ -180,8 +200,9 @@ nlohmann::json MonteCarloAccumulator::toJson() const {
   nlohmann::json j;
   j["runs"] = runs_;
   j["steps"] = pos_sq_.size();
-  const std::vector<ExactSum>* sums[] = {&pos_sq_, &head_sq_, &nees_, &lm_sq_, &lm_nees_};
-  for (int i = 0; i < 5; ++i) {
+  const std::vector<ExactSum>* sums[] = {&pos_sq_,  &head_sq_, &nees_,    &lm_sq_,
+                                         &lm_nees_, &pos_var_, &head_var_};
+  for (int i = 0; i < kSums; ++i) {
     nlohmann::json a = nlohmann::json::array();
     for (const ExactSum& s : *sums[i]) a.push_back(sumToJson(s));
     j["sums"][kSumNames[i]] = std::move(a);
@@ -200,10 +221,11 @@ MonteCarloAccumulator MonteCarloAccumulator::fromJson(const nlohmann::json& j) {
   a.runs_ = j["runs"];
   const std::size_t n = j["steps"];
   if (a.runs_ == 0) return a;
-  std::vector<ExactSum>* sums[] = {&a.pos_sq_, &a.head_sq_, &a.nees_, &a.lm_sq_, &a.lm_nees_};
+  std::vector<ExactSum>* sums[] = {&a.pos_sq_,  &a.head_sq_, &a.nees_,    &a.lm_sq_,
+                                   &a.lm_nees_, &a.pos_var_, &a.head_var_};
   if (!j.contains("sums") || !j["sums"].is_object())
     throw std::invalid_argument("accumulator: expected \"sums\"");
-  for (int i = 0; i < 5; ++i) {
+  for (int i = 0; i < kSums; ++i) {
     const std::string name = std::string("sums.") + kSumNames[i];
     const auto it = j["sums"].find(kSumNames[i]);
     if (it == j["sums"].end() || !it->is_array() || it->size() != n)
@@ -233,6 +255,16 @@ std::vector<double> MonteCarloAccumulator::headingRmse() const {
   for (std::size_t k = 0; k < out.size(); ++k) out[k] = std::sqrt(head_sq_[k].value() / runs_);
   return out;
 }
+std::vector<double> MonteCarloAccumulator::positionSigma() const {
+  std::vector<double> out(pos_var_.size());
+  for (std::size_t k = 0; k < out.size(); ++k) out[k] = std::sqrt(pos_var_[k].value() / runs_);
+  return out;
+}
+std::vector<double> MonteCarloAccumulator::headingSigma() const {
+  std::vector<double> out(head_var_.size());
+  for (std::size_t k = 0; k < out.size(); ++k) out[k] = std::sqrt(head_var_[k].value() / runs_);
+  return out;
+}
 std::vector<double> MonteCarloAccumulator::poseNees() const {
   std::vector<double> out(nees_.size());
   for (std::size_t k = 0; k < out.size(); ++k) out[k] = nees_[k].value() / runs_;
@@ -256,13 +288,15 @@ ErrorSummary MonteCarloAccumulator::summary() const {
   const std::size_t n = pos_sq_.size();
   if (runs_ == 0 || n == 0) return s;
   const auto pr = positionRmse(), hr = headingRmse(), ne = poseNees(), lr = landmarkRmse(),
-             ln = landmarkNees();
-  double p = 0, h = 0, e = 0, l = 0, lnn = 0;
+             ln = landmarkNees(), ps = positionSigma(), hs = headingSigma();
+  double p = 0, h = 0, e = 0, l = 0, lnn = 0, psum = 0, hsum = 0;
   std::size_t lk = 0;
   for (std::size_t k = 0; k < n; ++k) {
     p += pr[k];
     h += hr[k];
     e += ne[k];
+    psum += ps[k];
+    hsum += hs[k];
     if (lm_runs_[k] > 0) {
       l += lr[k];
       lnn += ln[k];
@@ -273,6 +307,8 @@ ErrorSummary MonteCarloAccumulator::summary() const {
   s.robot_position_rmse_m = p / n;
   s.robot_heading_rmse_rad = h / n;
   s.robot_pose_nees = e / n;
+  s.robot_position_sigma_m = psum / n;
+  s.robot_heading_sigma_rad = hsum / n;
   s.has_landmarks = lk > 0;
   if (lk) {
     s.landmark_position_rmse_m = l / lk;

@@ -6,6 +6,8 @@
 //   One run: RMSE = sqrt(mean over poses of the squared error); NEES = mean over poses;
 //     landmarks: per pose, the mean over the landmarks mapped at that pose, then over poses.
 //   Monte-Carlo: per-pose RMSE over runs, then the mean over poses; NEES over runs and poses.
+//   Predicted sigma: the estimator's own counterpart of an RMSE, averaged the same way from its
+//     covariance instead of the squared error: position trace(P_xy), heading P_phiphi.
 
 #include <Eigen/Core>
 #include <map>
@@ -24,6 +26,8 @@ namespace ocslam::eval {
 struct PerStepErrors {
   std::vector<char> valid;  ///< 1 where the step has a reference pose
   std::vector<double> position_sq, heading_sq, pose_nees;
+  /// The estimator's own variances: trace of its robot-position block, its heading variance.
+  std::vector<double> position_var, heading_var;
   std::vector<double> landmark_sq, landmark_nees;  ///< means over the scored mapped landmarks
   std::vector<int> landmark_count;
   std::size_t size() const { return position_sq.size(); }
@@ -33,6 +37,8 @@ struct PerStepErrors {
 struct ErrorSummary {
   double robot_position_rmse_m = 0, robot_heading_rmse_rad = 0, robot_pose_nees = 0;
   double landmark_position_rmse_m = 0, landmark_position_nees = 0;
+  /// What the estimator's covariance predicts the robot RMSEs to be (averaged like them).
+  double robot_position_sigma_m = 0, robot_heading_sigma_rad = 0;
   bool has_landmarks = false;
   bool has_heading = true;  ///< false when the reference has positions only (GPS)
   std::size_t scored_steps = 0;
@@ -56,7 +62,7 @@ class ReferenceScorer {
 void poseErrors(const core::Pose2& truth, const core::Pose2& est, const Eigen::Matrix3d& P,
                 double* position_sq, double* heading_sq, double* nees);
 
-/// One run's summary (sqrt of time means; NEES time means).
+/// One run's summary (sqrt of time means, predicted sigmas too; NEES time means).
 ErrorSummary summarizeRun(const PerStepErrors& e);
 
 /// Monte-Carlo accumulation over runs of equal length. The per-step sums over runs are exact
@@ -75,6 +81,9 @@ class MonteCarloAccumulator {
   std::vector<double> poseNees() const;
   std::vector<double> landmarkRmse() const;
   std::vector<double> landmarkNees() const;
+  /// Per-step predicted sigmas: sqrt of the mean over runs of the estimator's own variance.
+  std::vector<double> positionSigma() const;
+  std::vector<double> headingSigma() const;
 
   /// The sufficient statistics (run count, per-step exact sums, landmark run counts) as JSON,
   /// and back (docs/sharding.md); fromJson throws std::invalid_argument naming the bad field.
@@ -83,7 +92,7 @@ class MonteCarloAccumulator {
 
  private:
   int runs_ = 0;
-  std::vector<ExactSum> pos_sq_, head_sq_, nees_, lm_sq_, lm_nees_;
+  std::vector<ExactSum> pos_sq_, head_sq_, nees_, lm_sq_, lm_nees_, pos_var_, head_var_;
   std::vector<int> lm_runs_;
 };
 

@@ -26,6 +26,9 @@ inline constexpr const char* kName = "name";
 inline constexpr const char* kPositionRmse = "robot_position_rmse_m";
 inline constexpr const char* kHeadingRmse = "robot_heading_rmse_rad";
 inline constexpr const char* kPoseNees = "robot_pose_nees";
+/// The estimator's own predicted counterparts of the two robot RMSEs (eval::ErrorSummary).
+inline constexpr const char* kPositionSigma = "robot_position_sigma_m";
+inline constexpr const char* kHeadingSigma = "robot_heading_sigma_rad";
 inline constexpr const char* kScoredPoses = "scored_poses";
 inline constexpr const char* kLandmarkRmse = "landmark_position_rmse_m";
 inline constexpr const char* kLandmarkNees = "landmark_position_nees";
@@ -62,7 +65,7 @@ inline constexpr const char* kAccumulatorWithoutDiverged = "accumulator_without_
 
 // The partial result of a sharded Monte-Carlo study (docs/sharding.md).
 inline constexpr const char* kPartialFormat = "ocslam-montecarlo-partial";  ///< its "format"
-inline constexpr int kPartialVersion = 2;                                   ///< its "version"
+inline constexpr int kPartialVersion = 3;                                   ///< its "version"
 inline constexpr const char* kStudy = "study";
 inline constexpr const char* kTitle = "title";
 inline constexpr const char* kShard = "shard";

@@ -19,7 +19,9 @@ nlohmann::json metrics(const eval::ErrorSummary& m) {
           {keys::kHeadingRmse, m.robot_heading_rmse_rad},
           {keys::kPoseNees, m.robot_pose_nees},
           {keys::kLandmarkRmse, m.landmark_position_rmse_m},
-          {keys::kLandmarkNees, m.landmark_position_nees}};
+          {keys::kLandmarkNees, m.landmark_position_nees},
+          {keys::kPositionSigma, m.robot_position_sigma_m},
+          {keys::kHeadingSigma, m.robot_heading_sigma_rad}};
 }
 
 nlohmann::json quantileMetrics(const replay::RunDistributions& d,
@@ -40,8 +42,9 @@ nlohmann::json runRecordJson(const replay::RunRecord& r) {
   j[keys::kFailed] = r.failed;
   j[keys::kDiverged] = r.diverged;
   if (r.failed)
-    for (const char* k : {keys::kPositionRmse, keys::kHeadingRmse, keys::kPoseNees,
-                          keys::kLandmarkRmse, keys::kLandmarkNees})
+    for (const char* k :
+         {keys::kPositionRmse, keys::kHeadingRmse, keys::kPoseNees, keys::kLandmarkRmse,
+          keys::kLandmarkNees, keys::kPositionSigma, keys::kHeadingSigma})
       j[k] = nullptr;
   return j;
 }

@@ -194,6 +194,8 @@ Partial loadPartialFields(const std::string& path, const nlohmann::json& j) {
         r.errors.landmark_position_rmse_m =
             field<double>(rj, keys::kLandmarkRmse, path, "a number");
         r.errors.landmark_position_nees = field<double>(rj, keys::kLandmarkNees, path, "a number");
+        r.errors.robot_position_sigma_m = field<double>(rj, keys::kPositionSigma, path, "a number");
+        r.errors.robot_heading_sigma_rad = field<double>(rj, keys::kHeadingSigma, path, "a number");
       }
       failed += r.failed;
       diverged += r.diverged;

@@ -22,6 +22,8 @@ nlohmann::json estimatorJson(const eval::EstimatorReport& r) {
   const bool pose = r.scored && r.errors.has_heading;
   j[keys::kHeadingRmse] = num(pose, r.errors.robot_heading_rmse_rad);
   j[keys::kPoseNees] = num(pose, r.errors.robot_pose_nees);
+  j[keys::kPositionSigma] = num(r.scored, r.errors.robot_position_sigma_m);
+  j[keys::kHeadingSigma] = num(pose, r.errors.robot_heading_sigma_rad);
   if (r.pose_nees_in_band_fraction >= 0) j[keys::kPoseNeesInBand] = r.pose_nees_in_band_fraction;
   j[keys::kScoredPoses] =
       r.scored ? nlohmann::json(r.errors.scored_steps) : nlohmann::json(nullptr);
