@@ -33,11 +33,13 @@ int main(int argc, char** argv) {
                 "this folder")
         .alias("-j", "--json")
         .alias("--csv-dir", "--out-dir");
-    cli.add()("scenario", po::value(&c.scenario)->default_value(c.scenario),
-              "table1 (Section VII-A: circle, 20 landmarks, range-bearing), table1-clear (the "
-              "same with no landmark within 2.5 m of the path), table2 (Section VII-B: the same "
-              "circle, bearing-only) or indoor (Section VIII-A shape)")(
-        "runs,m", po::value(&mc.runs)->default_value(mc.runs), "number of runs")(
+    cli.add()(
+        "scenario", po::value(&c.scenario)->default_value(c.scenario),
+        "table1 (Section VII-A: circle, 20 landmarks, range-bearing), table1-clear (the "
+        "same with no landmark within 2.5 m of the path), table2 (Section VII-B: the same "
+        "circle, bearing-only), table2-low-noise (the same with the turn-rate noise 1% of w) or "
+        "indoor (Section VIII-A shape)")("runs,m", po::value(&mc.runs)->default_value(mc.runs),
+                                         "number of runs")(
         "seed,s", po::value(&mc.seed)->default_value(mc.seed),
         "study seed (run i uses a seed derived from it and i)")(
         "map-seed", po::value(&c.map_seed)->default_value(c.map_seed),

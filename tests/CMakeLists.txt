@@ -45,6 +45,7 @@ set(OCSLAM_APP_TESTS
   "OcslamMapApp.*"
   "SimulatorApp.*"
   "BearingOnlyMonteCarlo.AppRunsTheTable2Scenario"
+  "BearingOnlyMonteCarlo.AppRunsTheTable2LowNoiseScenarioWithPredictedSigmas"
   "Formats/Corpus.EveryMalformedCaseExitsTwoNamingFileLineAndWhatWasExpected/*"
   "Formats/Corpus.LegitimateVariantsLoad/*"
   "Formats/Corpus.ALineOfSeveralMegabytesIsRejected/*"

@@ -1,7 +1,8 @@
 // Bearing-only SLAM (Section VII-B, Table II): the bearing-only model's Jacobians, the delayed
 // initialiser's triangulation and parallax rule, and every estimator on bearing-only
 // recordings of the Table II scenario (finite PSD covariance, zero-noise truth, the OC
-// variants' 3-dim nullspace, a short Monte-Carlo consistency ranking).
+// variants' 3-dim nullspace, a short Monte-Carlo consistency ranking), and its low-noise
+// variant (the turn rate's own noise, in the simulator and in every filter's Q).
 
 #include <gtest/gtest.h>
 
@@ -11,6 +12,7 @@
 #include <nlohmann/json.hpp>
 
 #include "linearization_points.h"
+#include "ocslam/app/montecarlo_command.h"
 #include "ocslam/core/angles.h"
 #include "ocslam/estimators/constant_size_ukf.h"
 #include "ocslam/estimators/delayed_initializer.h"
@@ -231,6 +233,88 @@ TEST(Table2Scenario, IsTheTableOneCircleWithABearingSensor) {
   }
 }
 
+// ---- the table2-low-noise variant (docs/simulation.md) -------------------------------------
+
+/// Sample mean and standard deviation.
+std::pair<double, double> meanAndSigma(const std::vector<double>& x) {
+  double mean = 0.0, var = 0.0;
+  for (double v : x) mean += v;
+  mean /= static_cast<double>(x.size());
+  for (double v : x) var += (v - mean) * (v - mean);
+  return {mean, std::sqrt(var / static_cast<double>(x.size() - 1))};
+}
+
+TEST(Table2LowNoise, SimulatesTable2WithTheTurnRateNoiseOnePercentOfW) {
+  const sim::CircleScenario t2 = sim::table2Scenario(), low = sim::table2LowNoiseScenario();
+  EXPECT_EQ(t2.turn_rate_noise_fraction, 0.0);  // the paper's: the wheels' noise
+  EXPECT_EQ(low.turn_rate_noise_fraction, 0.01);
+  const double sv = low.wheel_noise_fraction * low.v / std::sqrt(2.0);  // the wheels' v noise
+  const double sw = 0.01 * low.w;                                       // 5e-4 rad/s
+  const double sw_wheels = std::sqrt(2.0) * low.wheel_noise_fraction * low.v / low.wheel_base;
+  ASSERT_GT(sw_wheels, 20 * sw);  // the variant is a real change (0.0141 rad/s)
+
+  const app::Scenario scenario = app::makeScenario("table2-low-noise", -1, 1);
+  const core::Recording rec = scenario.simulate(9), plain = sim::simulate(t2, 9);
+  ASSERT_EQ(rec.steps.size(), sim::poseCount(low));
+  ASSERT_EQ(plain.steps.size(), rec.steps.size());
+  std::vector<double> v_err, w_err;
+  for (std::size_t k = 0; k < rec.steps.size(); ++k) {
+    const core::Step& step = rec.steps[k];
+    ASSERT_NEAR(std::sqrt(step.Q(0, 0)), sv, 1e-15) << k;  // what the filters are told
+    ASSERT_NEAR(std::sqrt(step.Q(1, 1)), sw, 1e-15) << k;
+    ASSERT_EQ(step.Q(0, 1), 0.0);
+    v_err.push_back(step.control(0) - low.v);
+    w_err.push_back(step.control(1) - low.w);
+    // The same draws as plain Table II: the same v and bearings for a seed, only w differs.
+    ASSERT_EQ(step.control(0), plain.steps[k].control(0)) << k;
+    ASSERT_EQ(step.observations.size(), plain.steps[k].observations.size()) << k;
+    for (std::size_t i = 0; i < step.observations.size(); ++i)
+      ASSERT_EQ(step.observations[i].z, plain.steps[k].observations[i].z) << k;
+  }
+  // Sample statistics of the simulated odometry against the configured sigmas: n = 1258, so
+  // the sample sigma is within 5 of its standard errors (sigma / sqrt(2 n), 2 %) of the truth,
+  // the mean within 5 sigma / sqrt(n).
+  const double n = static_cast<double>(w_err.size());
+  const auto [w_mean, w_sigma] = meanAndSigma(w_err);
+  EXPECT_NEAR(w_sigma, sw, 5 * sw / std::sqrt(2 * n)) << "turn-rate noise";
+  EXPECT_LT(std::abs(w_mean), 5 * sw / std::sqrt(n));
+  const auto [v_mean, v_sigma] = meanAndSigma(v_err);
+  EXPECT_NEAR(v_sigma, sv, 5 * sv / std::sqrt(2 * n)) << "speed noise";
+  EXPECT_LT(std::abs(v_mean), 5 * sv / std::sqrt(n));
+  double cross = 0.0;  // independent of v's noise
+  for (std::size_t k = 0; k < w_err.size(); ++k) cross += v_err[k] * w_err[k] / (sv * sw);
+  EXPECT_LT(std::abs(cross / n), 5 / std::sqrt(n));
+  EXPECT_NE(rec.source.find("turn_rate_noise_fraction=0.01"), std::string::npos) << rec.source;
+
+  sim::CircleScenario bad = low;
+  bad.turn_rate_noise_fraction = -0.01;
+  EXPECT_THROW(sim::simulate(bad, 1), std::invalid_argument);
+}
+
+/// Every estimator whose descriptor says it runs with a bearing-only model.
+std::vector<std::string> bearingOnlyEstimators();
+
+// The filters' Q is the simulator's: with the measurements removed, every filter's heading
+// variance grows by exactly dt^2 sw^2 per step (phi' = phi + w dt is linear, so the EKFs' (40)
+// and the UKFs' unscented propagation agree), through the path a Monte-Carlo study takes.
+TEST(Table2LowNoise, EveryFilterPropagatesWithTheSimulatorsTurnRateNoise) {
+  sim::CircleScenario sc = sim::table2LowNoiseScenario();
+  sc.loops = 1;
+  core::Recording rec = sim::simulate(sc, 5);
+  for (core::Step& s : rec.steps) s.observations.clear();
+  const double sw = 0.01 * sc.w, p0 = sc.start_sigma_phi * sc.start_sigma_phi;
+  for (const std::string& name : bearingOnlyEstimators()) {
+    const replay::EstimatorRun run = replay::runAndScore(rec, name, {});
+    ASSERT_EQ(run.failure_step, -1) << name;
+    const std::vector<double>& hv = run.errors.heading_var;
+    ASSERT_EQ(hv.size(), rec.steps.size()) << name;
+    for (std::size_t k = 0; k < hv.size(); ++k) {
+      const double expected = p0 + static_cast<double>(k) * sc.dt * sc.dt * sw * sw;
+      ASSERT_NEAR(hv[k], expected, 1e-9 * expected) << name << " step " << k;
+    }
+  }
+}
+
 class EveryEstimatorBearingOnly : public ::testing::TestWithParam<std::string> {};
 
 /// Every estimator whose descriptor says it runs with a bearing-only model (not isam-like: its
@@ -447,6 +531,31 @@ TEST(BearingOnlyMonteCarlo, ShortStudyRanksOcUkfAboveTheStandardFilters) {
   for (const char* bad : {"std-ukf", "std-ekf"})
     EXPECT_LT(s["oc-ukf"].robot_pose_nees, s[bad].robot_pose_nees) << bad;
   EXPECT_LT(s["oc-ukf"].landmark_position_nees, s["std-ekf"].landmark_position_nees);
+}
+
+// The app runs the variant, and its JSON carries each filter's own predicted sigmas: every
+// filter is consistent on it, so they are close to the measured RMSEs.
+TEST(BearingOnlyMonteCarlo, AppRunsTheTable2LowNoiseScenarioWithPredictedSigmas) {
+  testing::TempDir dir;
+  const auto r = testing::run(testing::appPath("ocslam-montecarlo") +
+                              " -q --scenario table2-low-noise --loops 1 --runs 3 --seed 3 "
+                              "--threads 1 --json " +
+                              (dir / "low.json"));
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_NE(r.output.find("turn-rate noise 1% of w"), std::string::npos) << r.output;
+  const auto j = nlohmann::json::parse(testing::readFile(dir / "low.json"));
+  EXPECT_EQ(j["scenario"], "table2-low-noise");
+  ASSERT_EQ(j["filters"].size(), bearingOnlyEstimators().size());
+  for (const auto& f : j["filters"]) {
+    const double pos = f["robot_position_sigma_m"], head = f["robot_heading_sigma_rad"];
+    EXPECT_GT(f["robot_position_rmse_m"].get<double>() / pos, 0.5) << f["name"];
+    EXPECT_LT(f["robot_position_rmse_m"].get<double>() / pos, 2.0) << f["name"];
+    EXPECT_GT(f["robot_heading_rmse_rad"].get<double>() / head, 0.5) << f["name"];
+    EXPECT_LT(f["robot_heading_rmse_rad"].get<double>() / head, 2.0) << f["name"];
+    EXPECT_EQ(f["mean_without_diverged"]["robot_position_sigma_m"], pos) << f["name"];
+    for (const auto& run : f["per_run"])
+      EXPECT_GT(run["robot_heading_sigma_rad"].get<double>(), 0.0) << f["name"];
+  }
 }
 
 // The app runs the study: every estimator, all landmarks scored, results in JSON.

@@ -34,6 +34,9 @@ Scenario makeScenario(const std::string& name, int loops, std::uint64_t map_seed
   }
   if (name == "table2")
     return circle(sim::table2Scenario(), "Bearing-only SLAM (Table II scenario)");
+  if (name == "table2-low-noise")  // the turn rate's noise 1% of w (docs/simulation.md)
+    return circle(sim::table2LowNoiseScenario(),
+                  "Bearing-only SLAM (Table II scenario, turn-rate noise 1% of w)");
   if (name == "indoor") {
     sim::IndoorScenario sc;
     sc.map_seed = map_seed;
@@ -42,7 +45,7 @@ Scenario makeScenario(const std::string& name, int loops, std::uint64_t map_seed
             "Indoor corridor (Section VIII-A shape)"};
   }
   throw UsageError("unknown --scenario '" + name +
-                   "' (expected table1, table1-clear, table2 or indoor)");
+                   "' (expected table1, table1-clear, table2, table2-low-noise or indoor)");
 }
 
 int runMonteCarloStudy(MonteCarloCommand c) {

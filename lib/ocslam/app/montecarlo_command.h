@@ -13,7 +13,7 @@
 namespace ocslam::app {
 
 struct MonteCarloCommand {
-  std::string scenario = "table1";  ///< table1 | table2 | indoor
+  std::string scenario = "table1";  ///< table1 | table1-clear | table2 | table2-low-noise | indoor
   std::string filters = "all";
   replay::MonteCarloOptions mc;
   int loops = -1;  ///< -1: the scenario's

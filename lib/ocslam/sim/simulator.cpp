@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <functional>
 #include <memory>
 #include <random>
@@ -69,6 +70,7 @@ struct World {
   std::function<Eigen::Vector2d(std::size_t)> command;  ///< true (v, w) applied from pose k
   double wheel_base = 0.5;
   double wheel_sigma = 0.0;
+  double turn_rate_sigma = 0.0;            ///< > 0: sw of the turn rate, replacing the wheels' one
   std::vector<Eigen::Vector2d> landmarks;  ///< by id
   /// True if the landmark at p_L, with true measurement z, is measured from pose x.
   std::function<bool(const core::Pose2& x, const Eigen::Vector2d& p_L, const MeasVec& z)> visible;
@@ -95,7 +97,9 @@ core::Recording generate(const World& world, std::uint64_t seed) {
   std::normal_distribution<double> gauss(0.0, 1.0);
   const Resolution resolution(world.noise ? world.decimals : -1);
   const double a = world.wheel_base, sigma = world.wheel_sigma;
-  const double sv = sigma / kSqrt2, sw = kSqrt2 * sigma / a;  // noise of v, w from the wheels
+  const bool own_turn_rate = world.turn_rate_sigma > 0.0;
+  const double sv = sigma / kSqrt2;  // noise of v from the wheels; of w from them or its own
+  const double sw = own_turn_rate ? world.turn_rate_sigma : kSqrt2 * sigma / a;
   const double sb = world.bearing_sigma;
 
   core::Pose2 x = core::Pose2::Zero();
@@ -119,9 +123,13 @@ core::Recording generate(const World& world, std::uint64_t seed) {
     const Eigen::Vector2d cmd = world.command(k);
     step.control.resize(2);
     if (world.noise) {
-      const double v_r = cmd(0) + cmd(1) * a / 2 + sigma * gauss(rng);
-      const double v_l = cmd(0) - cmd(1) * a / 2 + sigma * gauss(rng);
-      step.control << resolution((v_r + v_l) / 2), resolution((v_r - v_l) / a);
+      const double n_r = gauss(rng), n_l = gauss(rng);
+      const double v_r = cmd(0) + cmd(1) * a / 2 + sigma * n_r;
+      const double v_l = cmd(0) - cmd(1) * a / 2 + sigma * n_l;
+      // With its own sigma the turn rate takes the wheels' difference, (n_r - n_l) / sqrt(2) ~
+      // N(0, 1), which is independent of their sum (v's noise).
+      const double w = own_turn_rate ? cmd(1) + sw * (n_r - n_l) / kSqrt2 : (v_r - v_l) / a;
+      step.control << resolution((v_r + v_l) / 2), resolution(w);
     } else {
       step.control << cmd(0), cmd(1);
     }
@@ -178,6 +186,8 @@ void validate(const CircleScenario& s) {
   require(positiveFinite(s.wheel_base), "wheel_base must be positive");
   require(positiveFinite(s.wheel_noise_fraction),
           "wheel_noise_fraction must be positive (use noise = false for exact data)");
+  require(std::isfinite(s.turn_rate_noise_fraction) && s.turn_rate_noise_fraction >= 0.0,
+          "turn_rate_noise_fraction must be >= 0 (0: the wheels' noise)");
   require(s.landmarks >= 0, "landmarks must be >= 0");
   const double radius = trajectoryCircle(s).radius;
   require(s.landmark_min_offset >= 0.0 && s.landmark_min_offset < s.landmark_max_offset &&
@@ -383,12 +393,18 @@ core::Recording simulate(const CircleScenario& s, std::uint64_t seed) {
   world.source = std::string(s.bearing_only ? "sim:table2" : "sim:table1") +
                  " loops=" + std::to_string(s.loops) + " landmarks=" + std::to_string(s.landmarks) +
                  " map_seed=" + std::to_string(s.map_seed) + " " + noiseTag(s.noise);
+  if (s.turn_rate_noise_fraction > 0.0) {
+    char tag[64];
+    std::snprintf(tag, sizeof tag, " turn_rate_noise_fraction=%g", s.turn_rate_noise_fraction);
+    world.source += tag;
+  }
   world.dt = s.dt;
   world.poses = poseCount(s);
   const Eigen::Vector2d command(s.v, s.w);
   world.command = [command](std::size_t) { return command; };
   world.wheel_base = s.wheel_base;
   world.wheel_sigma = s.wheel_noise_fraction * s.v;  // sigma = 2% v for each wheel
+  world.turn_rate_sigma = s.turn_rate_noise_fraction * std::abs(s.w);
   world.landmarks = circleLandmarks(s);
   const double min_range = s.min_range, max_range = s.max_range;
   world.visible = [min_range, max_range](const core::Pose2&, const Eigen::Vector2d&,
@@ -412,6 +428,12 @@ CircleScenario table2Scenario() {
   s.wheel_noise_fraction = 0.01;              // sigma = 1% v per wheel,
   s.bearing_noise = 2.0 * core::kPi / 180.0;  // bearing sigma 2 deg,
   s.bearing_only = true;                      // no range
+  return s;
+}
+
+CircleScenario table2LowNoiseScenario() {
+  CircleScenario s = table2Scenario();
+  s.turn_rate_noise_fraction = 0.01;  // sigma_w = 1% of w = 5e-4 rad/s
   return s;
 }
 

@@ -8,6 +8,8 @@
 //     get independent N(0, sigma^2) noise and are turned back into v = (v_r + v_l)/2,
 //     w = (v_r - v_l)/a (Section VII-A), so the noise of (v, w) is uncorrelated with
 //     sv = sigma / sqrt(2), sw = sqrt(2) sigma / a (written to ODOM, Q = diag(sv^2, sw^2));
+//     CircleScenario::turn_rate_noise_fraction > 0 replaces the turn rate's noise by its own
+//     sigma_w (see there), and that sigma_w is what ODOM carries;
 //   * every landmark in the sensor's field of view gives one range-bearing (or, with
 //     CircleScenario::bearing_only, one bearing) measurement per pose,
 //     z = h(x_R, p_L) + n, n ~ N(0, diag(sr^2, sb^2)), bearing wrapped to (-pi, pi]; a noisy range
@@ -48,6 +50,12 @@ struct CircleScenario {
   // Odometry (differential drive).
   double wheel_base = 0.5;             ///< m, a: distance between the drive wheels
   double wheel_noise_fraction = 0.02;  ///< per-wheel velocity sigma as a fraction of v (2% v)
+  /// 0 (the paper's setup): the turn rate's noise comes from the wheels, sw = sqrt(2) sigma / a.
+  /// > 0: the turn rate is measured with its own noise, sigma_w = turn_rate_noise_fraction |w|
+  /// (rad/s), independent of v's, which keeps the wheels' sv = sigma / sqrt(2) (docs/simulation.md,
+  /// "table2-low-noise"). The noise stream still draws the two wheels per pose, so a seed gives
+  /// the same v and measurement noise either way: w = w_cmd + sigma_w (n_r - n_l) / sqrt(2).
+  double turn_rate_noise_fraction = 0.0;
   // Map (drawn from map_seed).
   int landmarks = 20;                ///< M, uniformly by area in the two annuli around the path
   double landmark_min_offset = 0.5;  ///< m, annuli: radius from the circle centre within
@@ -73,6 +81,11 @@ struct CircleScenario {
 /// landmarks at v = 0.5 m/s (w = 0.05 rad/s, radius v/w = 10 m, 10 loops in 1258 poses),
 /// per-wheel noise 1% v, bearing-only sensor with sb = 2 deg.
 CircleScenario table2Scenario();
+
+/// Table II with the heading noise reduced (docs/simulation.md, "table2-low-noise"): the
+/// turn rate measured with sigma_w = 1% of w (5e-4 rad/s instead of the wheels' 0.0141 rad/s),
+/// everything else as table2Scenario().
+CircleScenario table2LowNoiseScenario();
 
 /// The circle the discrete unicycle trajectory of a CircleScenario lies on: its poses are the
 /// vertices of a regular polygon with side v dt and exterior angle w dt inscribed in the circle
