@@ -1,7 +1,9 @@
 #include "ocslam/eval/truth_metrics.h"
 
 #include <Eigen/Cholesky>
+#include <climits>
 #include <cmath>
+#include <cstdint>
 #include <stdexcept>
 
 namespace ocslam::eval {
@@ -192,8 +194,12 @@ nlohmann::json MonteCarloAccumulator::toJson() const {
 
 MonteCarloAccumulator MonteCarloAccumulator::fromJson(const nlohmann::json& j) {
   MonteCarloAccumulator a;
-  if (!j.is_object() || !j.contains("runs") || !j["runs"].is_number_integer() ||
-      j["runs"].get<int>() < 0)
+  // Counts are checked before they are narrowed to int (4294967300 must not wrap to 4).
+  const auto isCount = [](const nlohmann::json& c, std::int64_t most) {
+    if (c.is_number_unsigned()) return c.get<std::uint64_t>() <= static_cast<std::uint64_t>(most);
+    return c.is_number_integer() && c.get<std::int64_t>() >= 0 && c.get<std::int64_t>() <= most;
+  };
+  if (!j.is_object() || !j.contains("runs") || !isCount(j["runs"], INT_MAX))
     throw std::invalid_argument("accumulator: expected \"runs\" (a count)");
   if (!j.contains("steps") || !j["steps"].is_number_unsigned())
     throw std::invalid_argument("accumulator: expected \"steps\" (a count)");
@@ -224,7 +230,7 @@ MonteCarloAccumulator MonteCarloAccumulator::fromJson(const nlohmann::json& j) {
     throw std::invalid_argument("landmark_runs: expected an array of " + std::to_string(n) +
                                 " counts");
   for (const auto& c : j["landmark_runs"]) {
-    if (!c.is_number_integer() || c.get<int>() < 0 || c.get<int>() > a.runs_)
+    if (!isCount(c, a.runs_))
       throw std::invalid_argument("landmark_runs: expected counts between 0 and runs");
     a.lm_runs_.push_back(c.get<int>());
   }

@@ -23,6 +23,33 @@ std::string shortMessage(const std::string& what, std::size_t max_chars = 160) {
   return m;
 }
 
+/// Throws when arrays and objects nest deeper than kMaxJsonDepth, naming the line of the first
+/// bracket too deep (brackets inside strings do not count).
+void checkDepth(const std::string& path, const std::string& text) {
+  int depth = 0, line = 1;
+  bool in_string = false, escaped = false;
+  for (char c : text) {
+    if (c == '\n') ++line;
+    if (in_string) {
+      if (escaped)
+        escaped = false;
+      else if (c == '\\')
+        escaped = true;
+      else if (c == '"')
+        in_string = false;
+    } else if (c == '"') {
+      in_string = true;
+    } else if (c == '[' || c == '{') {
+      if (++depth > kMaxJsonDepth)
+        throw core::InputError(
+            path, line,
+            "expected JSON nested at most " + std::to_string(kMaxJsonDepth) + " levels deep");
+    } else if (c == ']' || c == '}') {
+      --depth;
+    }
+  }
+}
+
 }  // namespace
 
 nlohmann::json loadJsonFile(const std::string& path, std::size_t max_bytes) {
@@ -40,6 +67,7 @@ nlohmann::json loadJsonFile(const std::string& path, std::size_t max_bytes) {
                                  " bytes (expected an ocslam result file)");
   }
   if (in.bad()) throw core::InputError(path, 0, "read error");
+  checkDepth(path, text);
   try {
     return nlohmann::json::parse(text);
   } catch (const nlohmann::json::parse_error& e) {

@@ -112,6 +112,27 @@ void checkEstimatorName(const std::string& name, const std::string& path) {
                                name.substr(0, 40) + "'");
 }
 
+/// Refuses statistics whose table numbers or curves would not be finite: finite sums near the
+/// largest double overflow when they are averaged over steps or merged (docs/reliability.md).
+void requireFiniteStatistics(const MonteCarloEstimatorResult& e, const std::string& path) {
+  bool ok = std::isfinite(e.cpu_time_s);
+  for (const eval::MonteCarloAccumulator* a : {&e.accumulator, &e.accumulator_without_diverged}) {
+    if (!ok || a->runs() == 0) continue;
+    const eval::ErrorSummary s = a->summary();
+    ok = std::isfinite(s.robot_position_rmse_m) && std::isfinite(s.robot_heading_rmse_rad) &&
+         std::isfinite(s.robot_pose_nees) && std::isfinite(s.landmark_position_rmse_m) &&
+         std::isfinite(s.landmark_position_nees);
+    for (const std::vector<double>& curve :
+         {a->positionRmse(), a->headingRmse(), a->poseNees(), a->landmarkRmse(), a->landmarkNees()})
+      ok = ok && std::all_of(curve.begin(), curve.end(), [](double v) { return std::isfinite(v); });
+  }
+  if (!ok)
+    throw core::InputError(path, 0,
+                           e.name +
+                               ": expected sums and times whose totals and means are finite "
+                               "numbers");
+}
+
 Partial loadPartialFields(const std::string& path, const nlohmann::json& j) {
   if (!j.is_object() || !j.contains(keys::kFormat) || j[keys::kFormat] != keys::kPartialFormat)
     throw core::InputError(path, 0,
@@ -194,6 +215,12 @@ Partial loadPartialFields(const std::string& path, const nlohmann::json& j) {
         r.errors.landmark_position_rmse_m =
             field<double>(rj, keys::kLandmarkRmse, path, "a number");
         r.errors.landmark_position_nees = field<double>(rj, keys::kLandmarkNees, path, "a number");
+        // RMSE and NEES values are non-negative (and their quantiles then finite).
+        for (double v : {r.errors.robot_position_rmse_m, r.errors.robot_heading_rmse_rad,
+                         r.errors.robot_pose_nees, r.errors.landmark_position_rmse_m,
+                         r.errors.landmark_position_nees})
+          if (v < 0)
+            throw core::InputError(path, 0, e.name + ": expected non-negative per_run metrics");
       }
       failed += r.failed;
       diverged += r.diverged;
@@ -205,6 +232,7 @@ Partial loadPartialFields(const std::string& path, const nlohmann::json& j) {
                              e.name +
                                  ": expected per_run, failed_runs, diverged_runs and the "
                                  "accumulators to agree");
+    requireFiniteStatistics(e, path);
     p.result.estimators.push_back(std::move(e));
   }
   return p;
@@ -247,7 +275,7 @@ MergedStudy mergePartials(const std::vector<std::string>& paths) {
     if (p.study != m.study || p.title != m.title)
       throw core::InputError(p.path, 0,
                              "expected a partial of the same study as " + first.path + " (study " +
-                                 first.study.dump() + ")");
+                                 first.study.dump().substr(0, 120) + ")");
     if (p.result.first_run != next)
       throw core::InputError(p.path, 0,
                              p.result.first_run < next
@@ -272,8 +300,10 @@ MergedStudy mergePartials(const std::vector<std::string>& paths) {
         throw core::InputError(p.path, 0, src.name + ": " + ex.what());
       }
       dst.cpu_time_s += src.cpu_time_s;
-      dst.outliers_rejected += src.outliers_rejected;
-      dst.cholesky_jitters += src.cholesky_jitters;
+      if (__builtin_add_overflow(dst.outliers_rejected, src.outliers_rejected,
+                                 &dst.outliers_rejected) ||
+          __builtin_add_overflow(dst.cholesky_jitters, src.cholesky_jitters, &dst.cholesky_jitters))
+        throw core::InputError(p.path, 0, src.name + ": expected counters whose totals fit");
       dst.failed_runs += src.failed_runs;
       dst.diverged_runs += src.diverged_runs;
       try {
@@ -282,8 +312,11 @@ MergedStudy mergePartials(const std::vector<std::string>& paths) {
         throw core::InputError(p.path, 0, src.name + ": " + ex.what());
       }
       dst.per_run.insert(dst.per_run.end(), src.per_run.begin(), src.per_run.end());
+      requireFiniteStatistics(dst, p.path);
     }
     r.wall_time_s += p.result.wall_time_s;
+    if (!std::isfinite(r.wall_time_s))
+      throw core::InputError(p.path, 0, "expected wall times whose total is finite");
     m.threads = std::max(m.threads, p.threads);
   }
   if (next != total)

@@ -86,10 +86,15 @@ ResultTable aggregateResults(const std::vector<std::pair<std::string, nlohmann::
     const std::string reference = j.contains(keys::kReference) && j[keys::kReference].is_string()
                                       ? j[keys::kReference].get<std::string>()
                                       : "none";
+    std::vector<std::string> names;  // of this result: each estimator is one run of its row
     for (const auto& f : j[keys::kFilters]) {
       if (!f.is_object() || !f.contains(keys::kName) || !f[keys::kName].is_string())
         throw core::InputError(path, 0, "expected every filter to have a \"name\"");
       const std::string name = f[keys::kName];
+      if (std::find(names.begin(), names.end(), name) != names.end())
+        throw core::InputError(
+            path, 0, "expected each estimator once, found '" + name.substr(0, 40) + "' twice");
+      names.push_back(name);
       std::size_t r = 0;
       while (r < t.rows.size() &&
              !(t.rows[r].dataset == dataset && t.rows[r].reference == reference &&
@@ -105,8 +110,9 @@ ResultTable aggregateResults(const std::vector<std::pair<std::string, nlohmann::
         if (it == f.end() || it->is_null()) continue;
         // Every metric of the table (RMSE, NEES, CPU time) is a non-negative number.
         if (!it->is_number() || !(it->get<double>() >= 0.0))
-          throw core::InputError(
-              path, 0, name + ": expected \"" + metrics[m].key + "\" to be a non-negative number");
+          throw core::InputError(path, 0,
+                                 name.substr(0, 40) + ": expected \"" + metrics[m].key +
+                                     "\" to be a non-negative number");
         accs[r].values[m].push_back(it->get<double>());
       }
     }
