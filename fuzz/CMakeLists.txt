@@ -1,11 +1,14 @@
 # libFuzzer targets, one per loader: fuzz_corner_log, fuzz_victoria_isam, fuzz_victoria_raw,
-# fuzz_mrclam, fuzz_reference (docs/reliability.md). They need clang with libFuzzer
+# fuzz_mrclam, fuzz_reference, and the JSON readers of ocslam-table fuzz_results and
+# fuzz_partial (docs/reliability.md). They need clang with libFuzzer
 # (Debian: clang-14 and libclang-rt-14-dev); tools/fuzz.sh FORMAT SECONDS configures build-fuzz
 # with them and runs one target. The sources the loaders use are compiled a second time here,
 # with coverage instrumentation and AddressSanitizer + UndefinedBehaviorSanitizer, into
 # ocslam_fuzz_lib, linked before the regular ocslam library, which supplies what the loaders
 # reach only indirectly (map_reference.cpp's summary comment needs the MAP solver, which needs
-# the estimators: compiled uninstrumented, they are not fuzzed). The regular library and apps
+# the estimators: compiled uninstrumented, they are not fuzzed). The JSON targets add the
+# readers and writers of output/ they go through, with the statistics of eval/ and the report
+# rows of replay/ (the rest of those layers stays uninstrumented). The regular library and apps
 # are otherwise unaffected.
 if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
   message(FATAL_ERROR "OCSLAM_BUILD_FUZZERS needs clang (libFuzzer); configure with "
@@ -17,6 +20,10 @@ set(OCSLAM_FUZZ_SANITIZERS -fsanitize=address,undefined -fno-sanitize-recover=al
 set(lib ${PROJECT_SOURCE_DIR}/lib/ocslam)
 file(GLOB OCSLAM_FUZZ_LIB_SOURCES CONFIGURE_DEPENDS ${lib}/io/*.cpp ${lib}/core/*.cpp
      ${lib}/models/*.cpp ${lib}/batch/map_reference.cpp)
+list(APPEND OCSLAM_FUZZ_LIB_SOURCES ${lib}/output/result_table.cpp
+     ${lib}/output/monte_carlo_partial.cpp ${lib}/output/monte_carlo_files.cpp
+     ${lib}/eval/exact_sum.cpp ${lib}/eval/truth_metrics.cpp ${lib}/eval/run_statistics.cpp
+     ${lib}/replay/monte_carlo_report.cpp)
 add_library(ocslam_fuzz_lib STATIC ${OCSLAM_FUZZ_LIB_SOURCES})
 target_include_directories(ocslam_fuzz_lib PUBLIC ${PROJECT_SOURCE_DIR}/lib)
 target_compile_options(ocslam_fuzz_lib PRIVATE -fsanitize=fuzzer-no-link
@@ -27,7 +34,8 @@ target_link_libraries(ocslam_fuzz_lib PUBLIC ocslam::ocslam Eigen3::Eigen Thread
 
 # format name (the corpus folder) : fuzz::Target enumerator
 set(OCSLAM_FUZZ_TARGETS corner-log:kCornerLog victoria-isam:kVictoriaIsam
-    victoria-raw:kVictoriaRaw mrclam:kMrclam reference:kReference)
+    victoria-raw:kVictoriaRaw mrclam:kMrclam reference:kReference results:kResults
+    partial:kPartial)
 foreach(pair ${OCSLAM_FUZZ_TARGETS})
   string(REPLACE ":" ";" pair ${pair})
   list(GET pair 0 format)

@@ -11,6 +11,9 @@
 //
 // Folder formats (Victoria Park raw, MRCLAM): the first byte of the input chooses the file it
 // replaces; the other files of the folder are the tiny valid ones below.
+//
+// The JSON readers of ocslam-table (results, partials) promise a little more and are checked
+// by fuzz/json_fuzz.h.
 
 #include <Eigen/Cholesky>
 #include <Eigen/Core>
@@ -26,19 +29,34 @@
 #include <string_view>
 #include <vector>
 
+#include "json_fuzz.h"
 #include "ocslam/batch/map_reference.h"
 #include "ocslam/core/angles.h"
-#include "ocslam/io/dataset.h"
 #include "ocslam/core/input_error.h"
+#include "ocslam/io/dataset.h"
+#include "ocslam/io/json_file.h"
 
 namespace ocslam::fuzz {
 
-enum class Target { kCornerLog, kVictoriaIsam, kVictoriaRaw, kMrclam, kReference };
+enum class Target {
+  kCornerLog,
+  kVictoriaIsam,
+  kVictoriaRaw,
+  kMrclam,
+  kReference,
+  kResults,
+  kPartial
+};
 
-inline constexpr Target kTargets[] = {Target::kCornerLog, Target::kVictoriaIsam,
-                                      Target::kVictoriaRaw, Target::kMrclam, Target::kReference};
+inline constexpr Target kTargets[] = {
+    Target::kCornerLog, Target::kVictoriaIsam, Target::kVictoriaRaw, Target::kMrclam,
+    Target::kReference, Target::kResults,      Target::kPartial};
 
-/// The corpus folder name: corner-log, victoria-isam, victoria-raw, mrclam, reference.
+/// True for the JSON readers of ocslam-table (fuzz/json_fuzz.h).
+inline bool isJsonTarget(Target t) { return t == Target::kResults || t == Target::kPartial; }
+
+/// The corpus folder name: corner-log, victoria-isam, victoria-raw, mrclam, reference, results,
+/// partial.
 inline const char* targetName(Target t) {
   switch (t) {
     case Target::kCornerLog:
@@ -51,6 +69,10 @@ inline const char* targetName(Target t) {
       return "mrclam";
     case Target::kReference:
       return "reference";
+    case Target::kResults:
+      return "results";
+    case Target::kPartial:
+      return "partial";
   }
   return "?";
 }
@@ -309,6 +331,29 @@ inline std::string runInput(Target target, Workspace& ws, const std::uint8_t* da
         bad = checkReference(batch::loadMapReference(path));
       } catch (const core::InputError& e) {
         bad = checkInputError(e, path, in);
+      }
+      break;
+    }
+    case Target::kResults:
+    case Target::kPartial: {
+      const bool results = target == Target::kResults;
+      const std::vector<std::string_view> contents = splitFiles(in);
+      std::vector<std::string> paths;
+      for (std::size_t i = 0; i < contents.size(); ++i) {
+        paths.push_back(ws.dir() + (results ? "/result-" : "/partial-") + std::to_string(i) +
+                        ".json");
+        writeBytes(paths.back(), contents[i]);
+      }
+      try {
+        if (results) {
+          std::vector<std::pair<std::string, nlohmann::json>> parsed;
+          for (const std::string& p : paths) parsed.emplace_back(p, io::loadJsonFile(p));
+          bad = checkResultTable(output::aggregateResults(parsed));
+        } else {
+          bad = checkMergedStudy(output::mergePartials(paths));
+        }
+      } catch (const core::InputError& e) {
+        bad = checkJsonInputError(e, paths, contents);
       }
       break;
     }

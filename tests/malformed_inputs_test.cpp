@@ -7,6 +7,11 @@
 // legitimate variant (CRLF, comments, trailing white space, no final newline) must load. A line
 // of several megabytes is generated at run time for every format (never committed).
 //
+// The JSON readers of ocslam-table have corpora too (results: ocslam-table RESULT..., partial:
+// ocslam-table --merge PARTIAL...). A case there is a file or a folder of files given together;
+// a message must also stay short (fuzz/json_fuzz.h), and a value of several megabytes is
+// generated at run time instead of the long line.
+//
 // The mutation test calls the loaders in-process instead (fuzz/loader_fuzz.h, the promise the
 // libFuzzer targets check): thousands of deterministic mutations of the corpus, each of which
 // must either load into valid data or be rejected with core::InputError naming a line of its file.
@@ -43,6 +48,18 @@ std::string corpusDir(Target t) {
 }
 
 bool isFolderFormat(Target t) { return t == Target::kVictoriaRaw || t == Target::kMrclam; }
+
+/// The malformed cases a corpus must have at least.
+std::size_t minimumMalformed(Target t) { return fuzz::isJsonTarget(t) ? 15 : 30; }
+
+/// The files of a JSON case: the case itself, or the files of a case folder in name order.
+std::vector<std::string> jsonCaseFiles(const std::string& input) {
+  if (!fs::is_directory(input)) return {input};
+  std::vector<std::string> files;
+  for (const auto& e : fs::directory_iterator(input)) files.push_back(e.path().string());
+  std::sort(files.begin(), files.end());
+  return files;
+}
 
 /// One row of cases.tsv.
 struct Case {
@@ -81,8 +98,15 @@ std::set<std::string> listing(const std::string& dir) {
 }
 
 /// The command a user would type: the case is the input, or for reference files the reference
-/// to score a small valid corner log against.
+/// to score a small valid corner log against; for the JSON targets, ocslam-table's inputs.
 std::string replayCommand(Target t, const std::string& input, const std::string& json) {
+  if (fuzz::isJsonTarget(t)) {
+    std::string cmd = appPath("ocslam-table") + " -q" +
+                      (t == Target::kPartial ? " --merge --json " : " --table-format json --out ") +
+                      quote(json);
+    for (const std::string& f : jsonCaseFiles(input)) cmd += " " + quote(f);
+    return cmd;
+  }
   const std::string app = appPath("ocslam-replay") + " -q --filters std-ekf --json " + quote(json);
   if (t == Target::kReference)
     return app + " --input " + quote(corpusDir(t) + "/input.clog") +
@@ -99,15 +123,31 @@ bool hasMessage(const std::string& output, const std::string& prefix, const std:
   return false;
 }
 
-/// Runs one malformed input through the app: exit 2, the message, no output, no temporary.
+/// The longest line of `output` once every occurrence of `dir` (the inputs' folder) is removed.
+std::size_t longestLineWithout(const std::string& output, const std::string& dir) {
+  std::size_t longest = 0;
+  std::stringstream ss(output);
+  for (std::string line; std::getline(ss, line);) {
+    for (std::size_t at; (at = line.find(dir)) != std::string::npos;) line.erase(at, dir.size());
+    longest = std::max(longest, line.size());
+  }
+  return longest;
+}
+
+/// Runs one malformed input through the app: exit 2, the message, no output, no temporary;
+/// for the JSON readers, no line of the output longer than their bound (paths aside).
 void expectRejected(Target t, const std::string& input, const std::string& prefix,
                     const std::string& expect) {
   TempDir out;
   const auto r = run(replayCommand(t, input, out / "result.json"));
-  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_EQ(r.status, 2) << r.output.substr(0, 2000);
   EXPECT_TRUE(hasMessage(r.output, prefix, expect))
       << "expected a line starting with '" << prefix << "' containing '" << expect << "', got:\n"
       << r.output.substr(0, 2000);
+  if (fuzz::isJsonTarget(t))
+    EXPECT_LT(longestLineWithout(r.output, fs::path(input).parent_path().string()),
+              fuzz::kMaxJsonMessageChars)
+        << r.output.substr(0, 2000);
   EXPECT_TRUE(listing(out.path()).empty()) << "the output folder is not empty";
 }
 
@@ -120,7 +160,7 @@ class Corpus : public ::testing::TestWithParam<Target> {};
 TEST_P(Corpus, HasAtLeastThirtyMalformedCasesAndTheLegitimateVariants) {
   const std::vector<Case> cases = readManifest(GetParam());
   const auto ok = std::count_if(cases.begin(), cases.end(), [](const Case& c) { return c.ok(); });
-  EXPECT_GE(static_cast<long>(cases.size()) - ok, 30);
+  EXPECT_GE(static_cast<long>(cases.size()) - ok, static_cast<long>(minimumMalformed(GetParam())));
   EXPECT_GE(ok, 3);
   std::set<std::string> names;
   for (const Case& c : cases) {
@@ -159,7 +199,13 @@ TEST_P(Corpus, LegitimateVariantsLoad) {
     ASSERT_EQ(r.status, 0) << r.output;
     const auto j = nlohmann::json::parse(readFile(out / "result.json"));
     std::ostringstream counts;
-    counts << "poses=" << j["poses"].get<int>() << " measurements=" << j["measurements"].get<int>();
+    if (t == Target::kResults)
+      counts << "results=" << j["results"].get<int>() << " rows=" << j["rows"].size();
+    else if (t == Target::kPartial)
+      counts << "runs=" << j["runs"].get<int>() << " filters=" << j["filters"].size();
+    else
+      counts << "poses=" << j["poses"].get<int>()
+             << " measurements=" << j["measurements"].get<int>();
     EXPECT_EQ(counts.str(), c.expect);
     EXPECT_EQ(listing(out.path()).size(), 1u) << "a temporary file was left next to the output";
   }
@@ -193,6 +239,18 @@ std::string withLongLine(Target t, const TempDir& dir, std::size_t bytes, std::s
 TEST_P(Corpus, ALineOfSeveralMegabytesIsRejected) {
   const Target t = GetParam();
   TempDir dir;
+  if (fuzz::isJsonTarget(t)) {  // JSON has no line limit: a number of 3 MB digits, not echoed
+    const std::vector<Case> cases = readManifest(t);
+    const auto ok = std::find_if(cases.begin(), cases.end(), [&](const Case& c) {
+      return c.ok() && !fs::is_directory(corpusDir(t) + "/" + c.name);
+    });
+    ASSERT_NE(ok, cases.end());
+    std::string text = readFile(corpusDir(t) + "/" + ok->name);
+    text.insert(text.find('{') + 1, "\"huge\": 1" + std::string(3 << 20, '7') + ",");
+    writeFile(dir / "case.json", text);
+    expectRejected(t, dir / "case.json", dir / "case.json: ", "number overflow");
+    return;
+  }
   std::string input;
   const std::string file = withLongLine(t, dir, 3 << 20, &input);
   ASSERT_GT(fs::file_size(file), 3u << 20);
@@ -204,7 +262,8 @@ TEST_P(Corpus, ALineOfSeveralMegabytesIsRejected) {
 /// Small deterministic mutator (the operations a fuzzer's first rounds use).
 class Mutator {
  public:
-  explicit Mutator(unsigned seed) : rng_(seed) {}
+  /// `json`: numbers also start after ':', ',' and '[' (JSON has no spaces between them).
+  explicit Mutator(unsigned seed, bool json = false) : rng_(seed), json_(json) {}
 
   std::string mutate(std::string s) {
     const int rounds = 1 + static_cast<int>(pick(3));
@@ -244,13 +303,16 @@ class Mutator {
       case 3: {  // replace a number-looking token
         std::vector<std::size_t> starts;
         for (std::size_t i = 0; i < s.size(); ++i)
-          if ((i == 0 || s[i - 1] == ' ' || s[i - 1] == '\t') &&
+          if ((i == 0 || s[i - 1] == ' ' || s[i - 1] == '\t' ||
+               (json_ && (s[i - 1] == ':' || s[i - 1] == ',' || s[i - 1] == '['))) &&
               (std::isdigit(static_cast<unsigned char>(s[i])) || s[i] == '-'))
             starts.push_back(i);
         if (starts.empty()) return s;
         const std::size_t b = starts[pick(starts.size())];
         std::size_t e = b;
-        while (e < s.size() && s[e] != ' ' && s[e] != '\t' && s[e] != '\n' && s[e] != '\r') ++e;
+        while (e < s.size() && s[e] != ' ' && s[e] != '\t' && s[e] != '\n' && s[e] != '\r' &&
+               !(json_ && (s[e] == ',' || s[e] == ']' || s[e] == '}')))
+          ++e;
         return s.replace(b, e - b, kTokens[4 + pick(n - 4)]);
       }
       case 4: {  // delete a line
@@ -275,15 +337,24 @@ class Mutator {
   }
 
   std::mt19937 rng_;
+  bool json_;
 };
 
 /// The seeds of one format: each case's file (folder formats: each file of each case folder,
-/// prefixed with the byte that selects it, as the fuzz targets read their input).
+/// prefixed with the byte that selects it, as the fuzz targets read their input; JSON targets:
+/// the files of a case folder joined by form feeds, fuzz/json_fuzz.h).
 std::vector<std::string> seeds(Target t) {
   std::vector<std::string> out;
   const std::string dir = corpusDir(t);
   for (const Case& c : readManifest(t)) {
     const std::string path = dir + "/" + c.name;
+    if (fuzz::isJsonTarget(t)) {
+      std::string joined;
+      const std::vector<std::string> files = jsonCaseFiles(path);
+      for (std::size_t i = 0; i < files.size(); ++i) joined += (i ? "\f" : "") + readFile(files[i]);
+      out.push_back(joined);
+      continue;
+    }
     if (!isFolderFormat(t)) {
       if (fs::is_regular_file(path)) out.push_back(readFile(path));
       continue;
@@ -315,8 +386,8 @@ TEST_P(Corpus, MutatedCasesLoadIntoValidDataOrThrowInputErrorOnly) {
   TempDir dir;
   fuzz::Workspace ws(dir.path());
   const std::vector<std::string> base = seeds(t);
-  ASSERT_GE(base.size(), 30u);
-  Mutator mutator(20240601u + static_cast<unsigned>(t));
+  ASSERT_GE(base.size(), minimumMalformed(t));
+  Mutator mutator(20240601u + static_cast<unsigned>(t), fuzz::isJsonTarget(t));
   int failures = 0;
   for (int i = 0; i < 3000 && failures < 5; ++i) {
     const std::size_t k = static_cast<std::size_t>(i) % base.size();

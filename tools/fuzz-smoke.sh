@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # tools/fuzz-smoke.sh [SECONDS]
 #
-# A short fuzzing run of every loader (default 10 s each) through tools/fuzz.sh, for a quick
+# A short fuzzing run of every loader and of the JSON readers of ocslam-table (default 10 s each) through tools/fuzz.sh, for a quick
 # check after touching a loader. Skips cleanly (exit 0, a message) when clang is absent, so it
 # can run anywhere; fails when a target finds something.
 set -euo pipefail
@@ -12,7 +12,7 @@ if ! command -v "${CXX_FUZZ:-clang++-14}" >/dev/null 2>&1 && ! command -v clang+
   exit 0
 fi
 status=0
-for format in corner-log victoria-isam victoria-raw mrclam reference; do
+for format in corner-log victoria-isam victoria-raw mrclam reference results partial; do
   if "$root/tools/fuzz.sh" "$format" "$seconds" >"${TMPDIR:-/tmp}/fuzz-smoke-$format.log" 2>&1; then
     echo "fuzz-smoke: $format: $(grep -o 'Done [0-9]* runs' "${TMPDIR:-/tmp}/fuzz-smoke-$format.log" || echo ok)"
   else

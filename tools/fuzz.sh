@@ -3,7 +3,7 @@
 #
 # Builds the libFuzzer target of one loader (clang, AddressSanitizer + UndefinedBehaviorSanitizer,
 # in build-fuzz/) and fuzzes it for SECONDS. FORMAT: corner-log, victoria-isam, victoria-raw,
-# mrclam or reference. Seeds are cut at run time from the first lines of the real files
+# mrclam, reference, or the JSON readers of ocslam-table: results and partial. Seeds are cut at run time from the first lines of the real files
 # ($OCSLAM_DATASETS, default ../shared/datasets; data/indoor.clog) and taken from the committed
 # corpus tests/corpus/FORMAT; nothing is written into the sources. The growing working corpus and
 # any finding (crash-*, leak-*, timeout-*, oom-*) stay in build-fuzz/fuzz-work/FORMAT/.
@@ -23,7 +23,7 @@ format=$1
 seconds=$2
 shift 2
 case "$format" in
-  corner-log | victoria-isam | victoria-raw | mrclam | reference) ;;
+  corner-log | victoria-isam | victoria-raw | mrclam | reference | results | partial) ;;
   *) echo "fuzz.sh: unknown FORMAT '$format'" >&2; usage ;;
 esac
 [[ "$seconds" =~ ^[0-9]+$ ]] || { echo "fuzz.sh: SECONDS must be a whole number" >&2; exit 2; }
@@ -100,6 +100,20 @@ case "$format" in
           print "LANDMARK", $2, $3, $4; print "LANDMARK_COV", $2, "0.01 0 0.01" }' \
           "$root/data/indoor.clog"
       } >"$seeds/indoor-truth-$n"
+    done
+    ;;
+  results | partial)
+    # A folder of the committed corpus is one multi-file case (several results, or the shards of
+    # one study): joined with form feeds, it is one input (fuzz/json_fuzz.h).
+    for dir in "$root/tests/corpus/$format"/*/; do
+      [[ -d "$dir" ]] || continue
+      files=("$dir"*)
+      {
+        for ((i = 0; i < ${#files[@]}; i++)); do
+          [[ $i -gt 0 ]] && printf '\f'
+          cat "${files[$i]}"
+        done
+      } >"$seeds/joined-$(basename "$dir")"
     done
     ;;
 esac
