@@ -80,7 +80,7 @@ void snapshotInto(const fs::path& root, const fs::path& dir,
                   std::map<std::string, std::string>* s) {
   for (const fs::directory_entry& e : fs::directory_iterator(dir)) {
     const fs::path& p = e.path();
-    const std::string rel = fs::relative(p, root).string();
+    const std::string rel = p.lexically_relative(root).string();
     const fs::file_status st = fs::symlink_status(p);
     if (fs::is_symlink(st)) {
       (*s)[rel] = "link:" + fs::read_symlink(p).string();
@@ -733,7 +733,7 @@ TEST(HostileApps, AReferenceOfAnotherRecordingIsRefused) {
                {"a reference of a simulation with another time step",
                 rp,
                 2,
-                other,
+                "POSE records",
                 {},
                 "$B/ocslam-simulate --scenario indoor --loops 1 --dt 0.5 --out o.clog -q && "
                 "$B/ocslam-map -i o.clog --out x.ref -q > /dev/null"},
@@ -806,7 +806,7 @@ TEST(HostileApps, PartialFieldsAreCheckedStrictly) {
   std::vector<Case> cases;
   const std::vector<std::pair<std::string, std::string>> edits = {
       {"version 1.9", "j['version']=1.9"},
-      {"version 3", "j['version']=3"},
+      {"version 2 (before the predicted sigmas)", "j['version']=2"},
       {"first_run 0.5", "j['shard']['first_run']=0.5"},
       {"runs 4294967300", "j['study']['runs']=4294967300"},
       {"shard runs -1", "j['shard']['runs']=-1"},
