@@ -144,10 +144,11 @@ void expectRejected(Target t, const std::string& input, const std::string& prefi
   EXPECT_TRUE(hasMessage(r.output, prefix, expect))
       << "expected a line starting with '" << prefix << "' containing '" << expect << "', got:\n"
       << r.output.substr(0, 2000);
-  if (fuzz::isJsonTarget(t))
+  if (fuzz::isJsonTarget(t)) {
     EXPECT_LT(longestLineWithout(r.output, fs::path(input).parent_path().string()),
               fuzz::kMaxJsonMessageChars)
         << r.output.substr(0, 2000);
+  }
   EXPECT_TRUE(listing(out.path()).empty()) << "the output folder is not empty";
 }
 
