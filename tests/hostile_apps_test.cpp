@@ -85,7 +85,14 @@ void snapshotInto(const fs::path& root, const fs::path& dir,
     if (fs::is_symlink(st)) {
       (*s)[rel] = "link:" + fs::read_symlink(p).string();
     } else if (fs::is_regular_file(st)) {
-      (*s)[rel] = "file:" + readFile(p.string());
+      struct stat sb {};
+      ::lstat(p.c_str(), &sb);
+      // Small files by content; large ones (the size-bound cases) by size, inode and mtime.
+      (*s)[rel] = sb.st_size <= (1 << 20)
+                      ? "file:" + readFile(p.string())
+                      : "large:" + std::to_string(sb.st_size) + ":" + std::to_string(sb.st_ino) +
+                            ":" + std::to_string(sb.st_mtim.tv_sec) + "." +
+                            std::to_string(sb.st_mtim.tv_nsec);
     } else if (fs::is_directory(st)) {
       (*s)[rel] = "dir";
       snapshotInto(root, p, s);
@@ -423,7 +430,8 @@ TEST(HostileApps, EveryAppStopsCleanlyOnEverySignal) {
        "$B/ocslam-montecarlo --runs 5000 --threads 1 -f std-ekf --json mc2.json -o curves", "runs"},
       {"replay", "$B/ocslam-replay -i big.clog -f full-ukf --json r2.json -o csv", "running"},
       {"map", "$B/ocslam-map -i big.clog --init full-ukf --out r2.ref", "initial guess"},
-      {"observability", "$B/ocslam-observability -i big.clog -f oc-ekf,std-ekf --every 1 --json o.json", "running"},
+      {"observability",
+       "$B/ocslam-observability -i big.clog -f oc-ekf,std-ekf --every 1 --json o.json", "running"},
       {"simulate", "$B/ocslam-simulate --scenario table1 --loops 3000 --out s.clog", ""},
   };
   std::vector<Case> cases;
