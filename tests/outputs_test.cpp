@@ -352,19 +352,25 @@ TEST(ResultTable, MeanAndSampleStdOverRunsPerDatasetAndEstimator) {
   EXPECT_EQ(t.rows[2].metrics[0].n, 1);
 
   const std::string md = output::formatMarkdown(t);
-  EXPECT_NE(md.find("| victoria_park.txt | map | std-ekf | 3 | 2.3333 ± 1.5275 |"),
-            std::string::npos)
+  EXPECT_DOUBLE_EQ(s.median, 2.0);
+  EXPECT_NE(
+      md.find(
+          "| victoria_park.txt | map | std-ekf | 3 | 0 | 0 | 2.3333 ± 1.5275 (median 2.0000) |"),
+      std::string::npos)
       << md;
-  EXPECT_NE(md.find("| intel | map | std-ekf | 1 | 3.0000 |"), std::string::npos) << md;
+  EXPECT_NE(md.find("| intel | map | std-ekf | 1 | 0 | 0 | 3.0000 |"), std::string::npos) << md;
   const std::string csv = output::formatCsv(t);
   EXPECT_EQ(
       csv.substr(0, csv.find('\n')),
-      "dataset,reference,estimator,runs,robot_position_rmse_m_mean,robot_position_rmse_m_std,"
-      "robot_heading_rmse_rad_mean,robot_heading_rmse_rad_std,robot_pose_nees_mean,"
-      "robot_pose_nees_std,landmark_position_rmse_m_mean,landmark_position_rmse_m_std,"
-      "landmark_position_nees_mean,landmark_position_nees_std,cpu_time_s_mean,cpu_time_s_std");
+      "dataset,reference,estimator,runs,failed,diverged,robot_position_rmse_m_mean,"
+      "robot_position_rmse_m_std,robot_position_rmse_m_median,robot_heading_rmse_rad_mean,"
+      "robot_heading_rmse_rad_std,robot_heading_rmse_rad_median,robot_pose_nees_mean,"
+      "robot_pose_nees_std,robot_pose_nees_median,landmark_position_rmse_m_mean,"
+      "landmark_position_rmse_m_std,landmark_position_rmse_m_median,landmark_position_nees_mean,"
+      "landmark_position_nees_std,landmark_position_nees_median,cpu_time_s_mean,cpu_time_s_std,"
+      "cpu_time_s_median");
   const std::string tex = output::formatLatex(t);
-  EXPECT_NE(tex.find("victoria\\_park.txt & map & std-ekf & 3 & $2.3333 \\pm 1.5275$"),
+  EXPECT_NE(tex.find("victoria\\_park.txt & map & std-ekf & 3 & 0 & 0 & $2.3333 \\pm 1.5275$"),
             std::string::npos)
       << tex;
   const nlohmann::json j = output::toJson(t);
@@ -373,6 +379,45 @@ TEST(ResultTable, MeanAndSampleStdOverRunsPerDatasetAndEstimator) {
 
   EXPECT_THROW(output::aggregateResults({{"x.json", nlohmann::json{{"foo", 1}}}}),
                core::InputError);
+}
+
+// A Monte-Carlo result is aggregated over its per_run records: two 3-run studies are six runs,
+// with the failed run out of every metric and the diverged one counted and kept.
+TEST(ResultTable, MonteCarloResultsAggregateTheirPerRunRecords) {
+  const auto study = [](std::vector<double> nees, int failed_at, int diverged_at) {
+    nlohmann::json f = {
+        {"name", "fej-ekf"}, {"cpu_time_per_run_s", 0.5}, {"per_run", nlohmann::json::array()}};
+    for (std::size_t i = 0; i < nees.size(); ++i) {
+      nlohmann::json r = {{"run", i},
+                          {"failed", static_cast<int>(i) == failed_at},
+                          {"diverged", static_cast<int>(i) == diverged_at}};
+      if (static_cast<int>(i) != failed_at) {
+        r["robot_pose_nees"] = nees[i];
+        r["robot_position_rmse_m"] = 0.1 * nees[i];
+      }
+      f["per_run"].push_back(r);
+    }
+    return nlohmann::json{{"scenario", "table1"}, {"reference", "truth"}, {"filters", {f}}};
+  };
+  const output::ResultTable t = output::aggregateResults(
+      {{"a.json", study({3.0, 2.0, 1239.0}, -1, 2)}, {"b.json", study({4.0, 99.0, 5.0}, 1, -1)}});
+  ASSERT_EQ(t.rows.size(), 1u);
+  const output::ResultRow& r = t.rows[0];
+  EXPECT_EQ(r.runs, 6);
+  EXPECT_EQ(r.failed, 1);
+  EXPECT_EQ(r.diverged, 1);
+  const output::MetricStats& nees = r.metrics[2];  // 3, 2, 1239, 4, 5 (99 failed)
+  EXPECT_EQ(nees.n, 5);
+  EXPECT_DOUBLE_EQ(nees.mean, (3.0 + 2.0 + 1239.0 + 4.0 + 5.0) / 5);
+  EXPECT_DOUBLE_EQ(nees.median, 4.0);
+  EXPECT_EQ(r.metrics[5].n, 5);  // the study's CPU time per run, once per scored run
+  EXPECT_DOUBLE_EQ(r.metrics[5].mean, 0.5);
+  const std::string md = output::formatMarkdown(t);
+  EXPECT_NE(md.find("| table1 | truth | fej-ekf | 6 | 1 | 1 |"), std::string::npos) << md;
+  EXPECT_NE(md.find("(median 4.0000)"), std::string::npos) << md;
+  nlohmann::json bad = study({1.0}, -1, -1);
+  bad["filters"][0]["per_run"][0].erase("failed");
+  EXPECT_THROW(output::aggregateResults({{"c.json", bad}}), core::InputError);
 }
 
 TEST(ResultTable, AppReadsReplayAndMonteCarloResultsAndReportsBadFiles) {
@@ -387,8 +432,8 @@ TEST(ResultTable, AppReadsReplayAndMonteCarloResultsAndReportsBadFiles) {
                (dir / "mc.json") + " --table-format csv --out " + (dir / "t.csv"));
   ASSERT_EQ(r.status, 0) << r.output;
   const std::string csv = testing::readFile(dir / "t.csv");
-  EXPECT_NE(csv.find("vp.txt,map,std-ekf,2,2,1.4142135623730951,"), std::string::npos) << csv;
-  EXPECT_NE(csv.find("table1,truth,std-ekf,1,"), std::string::npos) << csv;
+  EXPECT_NE(csv.find("vp.txt,map,std-ekf,2,0,0,2,1.4142135623730951,2,"), std::string::npos) << csv;
+  EXPECT_NE(csv.find("table1,truth,std-ekf,2,"), std::string::npos) << csv;  // its two runs
   for (const char* f : {"md", "latex", "json"}) {
     r = run(appPath("ocslam-table") + " " + (dir / "a.json") + " --table-format " + f);
     EXPECT_EQ(r.status, 0) << f << r.output;

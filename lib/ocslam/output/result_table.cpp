@@ -8,6 +8,7 @@
 
 #include "ocslam/core/input_error.h"
 #include "ocslam/eval/exact_sum.h"
+#include "ocslam/eval/run_statistics.h"
 #include "ocslam/output/json_keys.h"
 
 namespace ocslam::output {
@@ -91,29 +92,60 @@ ResultTable aggregateResults(const std::vector<std::pair<std::string, nlohmann::
       if (!f.is_object() || !f.contains(keys::kName) || !f[keys::kName].is_string())
         throw core::InputError(path, 0, "expected every filter to have a \"name\"");
       const std::string name = f[keys::kName];
-      if (std::find(names.begin(), names.end(), name) != names.end())
-        throw core::InputError(
-            path, 0, "expected each estimator once, found '" + name.substr(0, 40) + "' twice");
-      names.push_back(name);
+      for (const auto& other : j[keys::kFilters])
+        if (&other != &f && other.is_object() && other.value(keys::kName, "") == name)
+          throw core::InputError(
+              path, 0, "expected each estimator once, found '" + name.substr(0, 40) + "' twice");
       std::size_t r = 0;
       while (r < t.rows.size() &&
              !(t.rows[r].dataset == dataset && t.rows[r].reference == reference &&
                t.rows[r].estimator == name))
         ++r;
       if (r == t.rows.size()) {
-        t.rows.push_back({dataset, reference, name, 0, std::vector<MetricStats>(metrics.size())});
+        t.rows.push_back(
+            {dataset, reference, name, 0, 0, 0, std::vector<MetricStats>(metrics.size())});
         accs.push_back({std::vector<std::vector<double>>(metrics.size())});
       }
-      ++t.rows[r].runs;
-      for (std::size_t m = 0; m < metrics.size(); ++m) {
-        const auto it = f.find(metrics[m].key);
-        if (it == f.end() || it->is_null()) continue;
+      // One metric of one run: absent or null is "not scored"; else a non-negative number.
+      const auto take = [&](const nlohmann::json& from, std::size_t m) {
+        const auto it = from.find(metrics[m].key);
+        if (it == from.end() || it->is_null()) return;
         // Every metric of the table (RMSE, NEES, CPU time) is a non-negative number.
         if (!it->is_number() || !(it->get<double>() >= 0.0))
           throw core::InputError(path, 0,
                                  name.substr(0, 40) + ": expected \"" + metrics[m].key +
                                      "\" to be a non-negative number");
         accs[r].values[m].push_back(it->get<double>());
+      };
+      const auto per_run = f.find(keys::kPerRun);
+      if (per_run == f.end()) {  // a replay: one run
+        ++t.rows[r].runs;
+        const auto failure = f.find("failure");
+        if (failure != f.end() && !failure->is_null()) {
+          ++t.rows[r].failed;
+          continue;
+        }
+        for (std::size_t m = 0; m < metrics.size(); ++m) take(f, m);
+        continue;
+      }
+      if (!per_run->is_array())
+        throw core::InputError(path, 0, name.substr(0, 40) + ": expected \"per_run\" records");
+      nlohmann::json cpu = nullptr;
+      if (f.contains(keys::kCpuTimePerRun)) cpu = f[keys::kCpuTimePerRun];
+      for (const auto& run : *per_run) {
+        if (!run.is_object() || !run.contains(keys::kFailed) || !run[keys::kFailed].is_boolean())
+          throw core::InputError(
+              path, 0,
+              name.substr(0, 40) + ": expected per_run records with \"" + keys::kFailed + "\"");
+        ++t.rows[r].runs;
+        if (run[keys::kFailed].get<bool>()) {
+          ++t.rows[r].failed;
+          continue;
+        }
+        if (run.value(keys::kDiverged, false)) ++t.rows[r].diverged;
+        nlohmann::json record = run;
+        record[keys::kCpuTime] = cpu;  // the study's per-run CPU time
+        for (std::size_t m = 0; m < metrics.size(); ++m) take(record, m);
       }
     }
     ++t.results;
@@ -125,6 +157,7 @@ ResultTable aggregateResults(const std::vector<std::pair<std::string, nlohmann::
       s.n = static_cast<int>(v.size());
       if (s.n == 0) continue;
       meanAndStd(v, &s.mean, &s.std);
+      s.median = eval::quantile(v, 0.5);
     }
   return t;
 }
@@ -195,21 +228,22 @@ std::string latexEscape(const std::string& raw) {
 
 std::string formatMarkdown(const ResultTable& t) {
   std::ostringstream out;
-  out << "| dataset | reference | estimator | runs |";
+  out << "| dataset | reference | estimator | runs | failed | diverged |";
   for (const auto& m : tableMetrics()) out << " " << m.label << " |";
-  out << "\n|---|---|---|---:|";
+  out << "\n|---|---|---|---:|---:|---:|";
   for (std::size_t m = 0; m < tableMetrics().size(); ++m) out << "---:|";
   out << "\n";
   for (const ResultRow& r : t.rows) {
     out << "| " << markdownCell(r.dataset) << " | " << markdownCell(r.reference) << " | "
-        << markdownCell(r.estimator) << " | " << r.runs << " |";
+        << markdownCell(r.estimator) << " | " << r.runs << " | " << r.failed << " | " << r.diverged
+        << " |";
     for (const MetricStats& s : r.metrics) {
       if (s.n == 0)
         out << " - |";
       else if (s.n == 1)
         out << " " << num(s.mean) << " |";
       else
-        out << " " << num(s.mean) << " ± " << num(s.std) << " |";
+        out << " " << num(s.mean) << " ± " << num(s.std) << " (median " << num(s.median) << ") |";
     }
     out << "\n";
   }
@@ -218,14 +252,16 @@ std::string formatMarkdown(const ResultTable& t) {
 
 std::string formatCsv(const ResultTable& t) {
   std::ostringstream out;
-  out << "dataset,reference,estimator,runs";
-  for (const auto& m : tableMetrics()) out << "," << m.key << "_mean," << m.key << "_std";
+  out << "dataset,reference,estimator,runs,failed,diverged";
+  for (const auto& m : tableMetrics())
+    out << "," << m.key << "_mean," << m.key << "_std," << m.key << "_median";
   out << "\n";
   for (const ResultRow& r : t.rows) {
     out << csvField(r.dataset) << "," << csvField(r.reference) << "," << csvField(r.estimator)
-        << "," << r.runs;
+        << "," << r.runs << "," << r.failed << "," << r.diverged;
     for (const MetricStats& s : r.metrics)
-      out << "," << (s.n ? exact(s.mean) : "") << "," << (s.n >= 2 ? exact(s.std) : "");
+      out << "," << (s.n ? exact(s.mean) : "") << "," << (s.n >= 2 ? exact(s.std) : "") << ","
+          << (s.n ? exact(s.median) : "");
     out << "\n";
   }
   return out.str();
@@ -235,13 +271,13 @@ std::string formatLatex(const ResultTable& t) {
   std::ostringstream out;
   const std::size_t nm = tableMetrics().size();
   out << "% ocslam-table: mean $\\pm$ sample standard deviation over runs\n";
-  out << "\\begin{tabular}{lllr" << std::string(nm, 'r') << "}\n\\toprule\n";
-  out << "Dataset & Reference & Estimator & Runs";
+  out << "\\begin{tabular}{lllrrr" << std::string(nm, 'r') << "}\n\\toprule\n";
+  out << "Dataset & Reference & Estimator & Runs & Failed & Diverged";
   for (const auto& m : tableMetrics()) out << " & " << latexEscape(m.label);
   out << " \\\\\n\\midrule\n";
   for (const ResultRow& r : t.rows) {
     out << latexEscape(r.dataset) << " & " << latexEscape(r.reference) << " & "
-        << latexEscape(r.estimator) << " & " << r.runs;
+        << latexEscape(r.estimator) << " & " << r.runs << " & " << r.failed << " & " << r.diverged;
     for (const MetricStats& s : r.metrics) {
       if (s.n == 0)
         out << " & --";
@@ -261,16 +297,16 @@ nlohmann::json toJson(const ResultTable& t) {
   j["results"] = t.results;
   j["rows"] = nlohmann::json::array();
   for (const ResultRow& r : t.rows) {
-    nlohmann::json row = {{"dataset", r.dataset},
-                          {"reference", r.reference},
-                          {"estimator", r.estimator},
-                          {"runs", r.runs}};
+    nlohmann::json row = {{"dataset", r.dataset},     {"reference", r.reference},
+                          {"estimator", r.estimator}, {"runs", r.runs},
+                          {"failed", r.failed},       {"diverged", r.diverged}};
     for (std::size_t m = 0; m < r.metrics.size(); ++m) {
       const MetricStats& s = r.metrics[m];
       row[tableMetrics()[m].key] = {
           {"n", s.n},
           {"mean", s.n ? nlohmann::json(s.mean) : nlohmann::json(nullptr)},
-          {"std", s.n >= 2 ? nlohmann::json(s.std) : nlohmann::json(nullptr)}};
+          {"std", s.n >= 2 ? nlohmann::json(s.std) : nlohmann::json(nullptr)},
+          {"median", s.n ? nlohmann::json(s.median) : nlohmann::json(nullptr)}};
     }
     j["rows"].push_back(row);
   }

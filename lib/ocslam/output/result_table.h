@@ -1,8 +1,14 @@
 #pragma once
 // ocslam-table: many JSON results (ocslam-replay --json, ocslam-montecarlo --json, merged
-// studies) aggregated into one table of datasets x estimators with the mean and the standard
-// deviation of every metric over the results ("runs") of each pair, as Markdown, CSV, LaTeX
-// or JSON (docs/outputs.md).
+// studies) aggregated into one table of datasets x estimators with the mean, the standard
+// deviation and the median of every metric over the runs of each pair, and the counts of failed
+// and diverged runs, as Markdown, CSV, LaTeX or JSON (docs/outputs.md).
+//   runs:    a replay result is one run of each of its estimators; a Monte-Carlo result gives
+//            its per_run records (so ten 10-run studies aggregate as 100 runs, and the median
+//            and the diverged count are those of the runs, not of the study means). A failed
+//            run (health check) counts in `failed` and in no metric; a diverged one counts in
+//            `diverged` and in the metrics. A Monte-Carlo run's CPU time is its study's
+//            cpu_time_per_run_s.
 //   dataset: the replay's input file name (its last path component) or the Monte-Carlo
 //            scenario; results scored against different references are different rows.
 //   mean:    exact sum / n (order-free); std: sample standard deviation (n - 1), absent
@@ -25,11 +31,14 @@ const std::vector<TableMetric>& tableMetrics();
 struct MetricStats {
   int n = 0;
   double mean = 0, std = 0;  ///< std only when n >= 2
+  double median = 0;         ///< the 0.5 quantile (type 7), when n >= 1
 };
 
 struct ResultRow {
   std::string dataset, reference, estimator;
-  int runs = 0;                      ///< results that had this estimator
+  int runs = 0;                      ///< runs of this estimator (failed ones included)
+  int failed = 0;                    ///< runs that failed a health check (in no metric)
+  int diverged = 0;                  ///< Monte-Carlo runs flagged diverged (in the metrics)
   std::vector<MetricStats> metrics;  ///< one per tableMetrics()
 };
 
