@@ -745,6 +745,37 @@ TEST(HostileApps, AReferenceOfAnotherRecordingIsRefused) {
                 {},
                 "$B/ocslam-simulate --scenario indoor --loops 1 --dt 0.5 --out o.clog -q && "
                 "$B/ocslam-map -i o.clog --out x.ref -q > /dev/null"},
+               {"one POSE record too many",
+                rp,
+                2,
+                "POSE records",
+                {},
+                "awk '{print} $1==\"POSE\"{last=$0} END{}' ref.ref > x.ref && "
+                "grep '^POSE ' ref.ref | tail -1 | awk '{$2=$2+1; print}' >> x.ref"},
+               {"the first POSE time moved",
+                rp,
+                2,
+                other,
+                {},
+                ref("$1==\"POSE\"&&!d{$2=$2-0.5;d=1}{print}")},
+               {"times in reverse order",
+                rp,
+                2,
+                "step order",
+                {},
+                "grep -v '^POSE' ref.ref > x.ref && grep '^POSE ' ref.ref | tac >> x.ref"},
+               {"a reference of the first 100 poses on the whole recording",
+                rp,
+                2,
+                "POSE records",
+                {},
+                "$B/ocslam-map -i in.clog --max-poses 100 --out x.ref -q > /dev/null"},
+               {"an MRCLAM reference on a corner log",
+                rp,
+                2,
+                "POSE records",
+                {},
+                "$B/ocslam-map -i mr --out x.ref -q > /dev/null"},
                {"the reference's own recording with --max-poses is accepted",
                 rp + " --max-poses 100",
                 0,
@@ -856,10 +887,10 @@ TEST(HostileApps, PartialFieldsAreCheckedStrictly) {
 
 TEST(HostileApps, NamesCannotForgeTableRows) {
   std::vector<Case> cases;
-  for (const std::string& name :
-       std::vector<std::string>{"a|b", "x\n| forged | row |", "cr\rhere", "\"quoted\"",
-                                "comma,name", "tex_&%$#{}~^\\", "<b>html</b>", "`code`", "*emph*",
-                                "tab\there", "line\u2028sep", "esc\x1b[31m", "nul-like\\u0000"}) {
+  for (const std::string& name : std::vector<std::string>{
+           "a|b", "x\n| forged | row |", "cr\rhere", "\"quoted\"", "comma,name", "tex_&%$#{}~^\\",
+           "<b>html</b>", "`code`", "*emph*", "tab\there", "line\u2028sep", "esc\x1b[31m",
+           "nul-like\\u0000", "ünïcödé", "next\u0085line"}) {
     const std::string setup =
         "python3 - <<'EOF'\nimport json\nj=json.load(open('replay.json'))\n"
         "j['filters'][0]['name']=" +
