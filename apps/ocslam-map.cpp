@@ -22,6 +22,8 @@ int main(int argc, char** argv) {
         .format(&c.input.format, "corner-log | victoria-isam | mrclam")
         .maxPoses(&c.input.max_poses)
         .out(&c.out_path, "write the reference to this file (default: summary only)")
+        .json(&c.json_path,
+              "write the solve's summary and, with truth, the reference's own error as JSON")
         .alias("-o", "--out");
     cli.add()("noise", po::value(&c.input.noise)->default_value(c.input.noise),
               "victoria-isam noise matrices: covariance | sqrt-information")(

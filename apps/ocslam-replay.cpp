@@ -57,6 +57,9 @@ int main(int argc, char** argv) {
         "plot", po::value(&c.plot_dir)->value_name("DIR"),
         "draw trajectory, error and NEES figures into DIR (tools/plot_ocslam.py; needs "
         "python3-matplotlib, else a note; writes the --out-dir files there unless given)")(
+        "align", po::value(&c.align)->default_value(c.align),
+        "align the estimate to the reference before scoring: none (as the paper), se2 (the "
+        "rigid motion fitting the positions best) or first-pose (docs/outputs.md)")(
         "gate", po::bool_switch(&est.gate), "reject outliers by a chi-square Mahalanobis gate")(
         "gate-probability",
         po::value(&est.gate_probability)

@@ -5,10 +5,15 @@
 #include <algorithm>
 #include <cstdio>
 #include <iostream>
+#include <optional>
 #include <sstream>
 
 #include "ocslam/app/app_main.h"
 #include "ocslam/batch/map_reference.h"
+#include "ocslam/eval/reference_error.h"
+#include "ocslam/io/atomic_file.h"
+#include "ocslam/output/map_files.h"
+#include "ocslam/output/replay_files.h"
 #include "ocslam/registry/estimator_registry.h"
 #include "ocslam/replay/map_initial_guess.h"
 
@@ -121,10 +126,24 @@ int runMap(MapCommand c) {
   }
   if (!result.summary.converged)
     spdlog::warn("Ceres did not report convergence (see the report above)");
-  if (!c.out_path.empty()) {
-    batch::writeMapReference(result, c.out_path);
-    spdlog::info("wrote {}", c.out_path);
+  // The reference's own error, when the recording has truth (docs/map.md).
+  std::optional<eval::ReferenceTruthError> truth_error;
+  if (rec.hasTruth()) {
+    std::vector<core::Pose2> poses;
+    for (const batch::MapPose& p : result.poses) poses.push_back(p.x);
+    truth_error = eval::referenceTruthError(rec, poses, result.landmarks);
+    std::printf("truth error       %s\n", output::referenceTruthErrorComment(*truth_error).c_str());
+    std::fflush(stdout);
   }
+  io::OutputBatch batch;  // the reference and the JSON appear together
+  if (!c.out_path.empty())
+    batch::writeMapReference(
+        result, c.out_path,
+        truth_error ? output::referenceTruthErrorComment(*truth_error) : std::string());
+  if (!c.json_path.empty())
+    output::writeJson(c.json_path, output::mapJson(c.input.path, io::datasetFormatName(format),
+                                                   result, truth_error));
+  logWritten(batch.commit());
   return kExitOk;
 }
 

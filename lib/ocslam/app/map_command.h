@@ -13,7 +13,8 @@ namespace ocslam::app {
 struct MapCommand {
   InputOptions input;
   batch::MapOptions map;
-  std::string out_path;  ///< empty: the summary only
+  std::string out_path;   ///< empty: the summary only
+  std::string json_path;  ///< the summary and the truth error as JSON; empty: none
   std::string solver = "sparse-normal-cholesky";
   std::string init = "oc-ekf";                          ///< dead-reckoning or an estimator
   std::string init_fallback = "oc-ukf,dead-reckoning";  ///< comma list, or none

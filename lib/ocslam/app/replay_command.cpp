@@ -27,6 +27,9 @@ int runReplay(ReplayCommand c) {
   const eval::Reference* ref = reference ? &*reference : nullptr;
 
   const auto names = registry::parseEstimatorList(c.filters, rec.hasTruth());
+  const eval::AlignmentMode align = eval::parseAlignmentMode(c.align);
+  if (align == eval::AlignmentMode::kFirstPose && ref && !ref->has_heading)
+    throw UsageError("--align first-pose needs a reference with headings (not GPS)");
   if (!c.plot_dir.empty()) {
     std::filesystem::create_directories(c.plot_dir);
     if (c.out_dir.empty()) c.out_dir = c.plot_dir;
@@ -43,11 +46,15 @@ int runReplay(ReplayCommand c) {
   std::vector<replay::EstimatorRun> runs;
   for (const std::string& name : names) {
     spdlog::info("running {} ...", name);
-    runs.push_back(replay::runAndScore(rec, name, c.estimator, ref));
+    runs.push_back(replay::runAndScore(rec, name, c.estimator, ref, -1, nullptr, align));
     reports.push_back(runs.back().report);
   }
   std::string title = "Replay of " + c.input.path;
-  if (ref) title += " (scored against " + ref->kind + ")";
+  if (ref)
+    title += " (scored against " + ref->kind +
+             (align == eval::AlignmentMode::kNone ? std::string()
+                                                  : std::string(", aligned ") + c.align) +
+             ")";
   std::cout << eval::formatTable(title, reports);
 
   {

@@ -17,6 +17,7 @@ struct ReplayCommand {
   replay::ReferenceRequest reference;
   estimators::EstimatorOptions estimator;
   std::string json_path, out_dir, tum_dir, plot_dir;  ///< empty: not written
+  std::string align = "none";  ///< none | se2 | first-pose (eval/alignment.h)
 };
 
 /// Runs the command; returns the exit status (kExitOk, or runPlotScript's for --plot).

@@ -230,8 +230,11 @@ void writeMapReference(const MapReference& reference, const std::string& path,
   file.commit();
 }
 
-void writeMapReference(const MapResult& result, const std::string& path) {
-  writeMapReference(toMapReference(result), path, summaryComment(result));
+void writeMapReference(const MapResult& result, const std::string& path,
+                       const std::string& extra_comment) {
+  std::string comment = summaryComment(result);
+  if (!extra_comment.empty()) comment += (comment.empty() ? "" : "\n") + extra_comment;
+  writeMapReference(toMapReference(result), path, comment);
 }
 
 MapReference loadMapReference(const std::string& path) { return ReferenceParser(path).parse(); }

@@ -52,7 +52,9 @@ std::string mapReferenceText(const MapReference& reference, const std::string& c
 
 /// Writes the reference through io::AtomicFile (nothing is left under `path` on failure), with
 /// the source and the solver summary as comments.
-void writeMapReference(const MapResult& result, const std::string& path);
+/// `extra_comment` (lines) is written after the summary.
+void writeMapReference(const MapResult& result, const std::string& path,
+                       const std::string& extra_comment = "");
 void writeMapReference(const MapReference& reference, const std::string& path,
                        const std::string& comment = "");
 

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "ocslam/core/pose2.h"
+#include "ocslam/eval/alignment.h"
 #include "ocslam/eval/truth_metrics.h"
 
 namespace ocslam::eval {
@@ -36,6 +37,10 @@ struct EstimatorReport {
   /// landmarks, dropped as ambiguous, and provisional candidates dropped as clutter.
   bool associated = false;
   long long associated_matched = 0, associated_ambiguous = 0, associated_clutter = 0;
+  /// The alignment applied before scoring (eval/alignment.h): "none", "se2" or "first-pose",
+  /// and the fitted motion from the estimate's frame to the reference's.
+  std::string alignment = "none";
+  Se2Transform alignment_transform;
 };
 
 /// The human table. `title` is printed above it.

@@ -42,6 +42,11 @@ nlohmann::json estimatorJson(const eval::EstimatorReport& r) {
                           : nlohmann::json(nullptr);
   j[keys::kLandmarksMapped] =
       r.landmarks_mapped >= 0 ? nlohmann::json(r.landmarks_mapped) : nlohmann::json(nullptr);
+  j["alignment"] = {{"mode", r.alignment}};
+  if (r.alignment != "none")
+    j["alignment"].update(
+        {{"theta_rad", r.alignment_transform.theta},
+         {"translation_m", {r.alignment_transform.t(0), r.alignment_transform.t(1)}}});
   return j;
 }
 

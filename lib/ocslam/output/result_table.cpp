@@ -107,12 +107,14 @@ ResultTable aggregateResults(const std::vector<std::pair<std::string, nlohmann::
         accs.push_back({std::vector<std::vector<double>>(metrics.size())});
       }
       // One metric of one run: absent or null is "not scored"; else a non-negative number.
+      // (A structured binding cannot be captured in C++17: `file` names it for the lambda.)
+      const std::string& file = path;
       const auto take = [&](const nlohmann::json& from, std::size_t m) {
         const auto it = from.find(metrics[m].key);
         if (it == from.end() || it->is_null()) return;
         // Every metric of the table (RMSE, NEES, CPU time) is a non-negative number.
         if (!it->is_number() || !(it->get<double>() >= 0.0))
-          throw core::InputError(path, 0,
+          throw core::InputError(file, 0,
                                  name.substr(0, 40) + ": expected \"" + metrics[m].key +
                                      "\" to be a non-negative number");
         accs[r].values[m].push_back(it->get<double>());

@@ -14,15 +14,29 @@ namespace ocslam::replay {
 EstimatorRun runAndScore(const core::Recording& recording, const std::string& name,
                          const estimators::EstimatorOptions& options,
                          const eval::Reference* reference, int health_interval,
-                         const association::AssociatorOptions* association) {
-  EstimatorRun run;
-  if (health_interval < 0) health_interval = options.health_interval;
-  auto est = registry::makeEstimator(name, options);
+                         const association::AssociatorOptions* association,
+                         eval::AlignmentMode align) {
   eval::Reference truth;
   if (!reference && recording.hasTruth()) {
     truth = eval::truthReference(recording);
     reference = &truth;
   }
+  if (align != eval::AlignmentMode::kNone && reference) {
+    // First pass: the trajectory the alignment is fitted on; second: scored in its frame.
+    const EstimatorRun first =
+        runAndScore(recording, name, options, nullptr, health_interval, association);
+    std::vector<core::Pose2> trajectory;
+    for (const auto& s : first.result.trajectory) trajectory.push_back(s.x);
+    const std::optional<eval::Se2Transform> T = eval::fitAlignment(align, trajectory, *reference);
+    const eval::Reference moved = T ? eval::transformed(*reference, T->inverse()) : *reference;
+    EstimatorRun run = runAndScore(recording, name, options, &moved, health_interval, association);
+    run.report.alignment = eval::alignmentModeName(align);
+    if (T) run.report.alignment_transform = *T;
+    return run;
+  }
+  EstimatorRun run;
+  if (health_interval < 0) health_interval = options.health_interval;
+  auto est = registry::makeEstimator(name, options);
   const bool scored = reference != nullptr;
   std::optional<eval::ReferenceScorer> scorer;
   if (scored) scorer.emplace(*reference);
