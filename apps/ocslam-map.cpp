@@ -27,7 +27,6 @@ int main(int argc, char** argv) {
         .alias("-o", "--out");
     cli.add()("noise", po::value(&c.input.noise)->default_value(c.input.noise),
               "victoria-isam noise matrices: covariance | sqrt-information")(
-        "robot", po::value(&c.input.robot)->default_value(1), "mrclam: robot 1..5")(
         "covariance", po::bool_switch(&opt.compute_covariance),
         "also compute and write marginal covariances (ceres::Covariance)")(
         "solver", po::value(&c.solver)->default_value(c.solver),
@@ -44,8 +43,8 @@ int main(int argc, char** argv) {
         "max-iterations", po::value(&opt.max_iterations)->default_value(opt.max_iterations),
         "Levenberg-Marquardt iteration limit")(
         "threads", po::value(&opt.num_threads)->default_value(1), "Ceres threads");
-    cli.range("robot", app::Cli::between(1, 5))
-        .range("robust-scale", app::Cli::positive())
+    app::addMrclamOptions(cli, &c.input);
+    cli.range("robust-scale", app::Cli::positive())
         .range("max-iterations", app::Cli::atLeast(1))
         .range("threads", app::Cli::between(1, 1024));
     if (!cli.parse(argc, argv)) return app::kExitOk;

@@ -36,6 +36,7 @@ int main(int argc, char** argv) {
         "tolerance",
         po::value(&c.tolerance)->default_value(c.tolerance, app::defaultText(c.tolerance)),
         "singular values below tolerance x the largest count as zero");
+    app::addMrclamOptions(cli, &c.input);
     cli.range("every", app::Cli::atLeast(0))
         .range("tolerance", {0, 1, true, true, "strictly between 0 and 1"});
     if (!cli.parse(argc, argv)) return app::kExitOk;

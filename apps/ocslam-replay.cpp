@@ -45,12 +45,12 @@ int main(int argc, char** argv) {
             ->default_value(ref.gps_max_gap, app::defaultText(ref.gps_max_gap)),
         "s: interpolate only between fixes at most this far apart (longer gaps are skipped)")(
         "landmarks", po::value(&ref.landmarks)->default_value(ref.landmarks),
-        "landmarks scored against a MAP reference: known (the KNOWN corners only, as the "
-        "paper's Table III), all, or auto (known when the recording has KNOWN lines)")(
+        "landmarks scored: known (the KNOWN ones only, as the paper's Table III), unknown (the "
+        "others), all, or auto (against a MAP reference: known when the recording has KNOWN "
+        "landmarks; else all)")(
         "noise", po::value(&c.input.noise)->default_value(c.input.noise),
         "Victoria Park graph noise numbers: covariance (victoria_park.txt) or sqrt-information "
-        "(iSAM's copy)")("robot", po::value(&c.input.robot)->default_value(1),
-                         "MRCLAM robot (1-5)")(
+        "(iSAM's copy)")(
         "tum", po::value(&c.tum_dir)->value_name("DIR"),
         "write the trajectories as TUM (<estimator>.tum: t x y 0 0 0 qz qw) and 2-D "
         "(<estimator>.pose2d: t x y phi + 3x3 covariance) files, and the reference's, to DIR")(
@@ -67,9 +67,9 @@ int main(int argc, char** argv) {
         "probability of the gate's chi-square quantile")(
         "health-interval", po::value(&est.health_interval)->default_value(est.health_interval),
         "full PSD test of the covariance every N steps (cheap checks every step; 0: cheap only)");
+    app::addMrclamOptions(cli, &c.input);
     cli.range("gps-max-dt", app::Cli::positive())
         .range("gps-max-gap", app::Cli::positive())
-        .range("robot", app::Cli::between(1, 5))
         .range("gate-probability", app::Cli::probability())
         .range("health-interval", app::Cli::atLeast(0));
     if (!cli.parse(argc, argv)) return app::kExitOk;

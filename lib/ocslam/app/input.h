@@ -14,7 +14,15 @@ struct InputOptions {
   std::string noise = "covariance";  ///< Victoria Park graph: covariance | sqrt-information
   int robot = 1;                     ///< MRCLAM robot
   int max_poses = -1;                ///< -1: all
+  /// MRCLAM: landmark subjects taken as KNOWN from the survey ("6,9,11"; empty: none).
+  std::string known_landmarks;
+  /// MRCLAM: "1,1" (as recorded), "V,W" (scales of v and w) or "auto" (fitted on the other
+  /// robots' Vicon, io::fitOdometryScale).
+  std::string odometry_scale = "1,1";
 };
+
+/// Adds --robot, --known-landmarks and --odometry-scale (the MRCLAM input options) to `cli`.
+void addMrclamOptions(class Cli& cli, InputOptions* input);
 
 /// The format of the input (`format`, else detected from the file). Throws core::InputError
 /// (unknown format name, undetectable file).

@@ -71,7 +71,8 @@ std::map<int, int> readBarcodes(const std::string& path) {
   return subject_of;
 }
 
-std::map<int, Eigen::Vector2d> readLandmarkTruth(const std::string& path) {
+std::map<int, Eigen::Vector2d> readLandmarkTruth(const std::string& path,
+                                                 std::map<int, double>* sigma = nullptr) {
   LineReader in(path);
   std::map<int, Eigen::Vector2d> landmarks;
   while (in.next()) {
@@ -80,10 +81,10 @@ std::map<int, Eigen::Vector2d> readLandmarkTruth(const std::string& path) {
     if (subject <= kRobotCount)
       in.fail("subject " + std::to_string(subject) + " is a robot (1-5), not a landmark");
     const Eigen::Vector2d p(in.coordinate(1, "x"), in.coordinate(2, "y"));
-    in.nonNegative(3, "sd_x");
-    in.nonNegative(4, "sd_y");
+    const double sx = in.nonNegative(3, "sd_x"), sy = in.nonNegative(4, "sd_y");
     if (!landmarks.emplace(subject, p).second)
       in.fail("landmark " + std::to_string(subject) + " listed twice");
+    if (sigma) (*sigma)[subject] = std::max({sx, sy, kMinKnownSigma});
   }
   if (landmarks.empty()) failNoRows(in, "landmark rows");
   return landmarks;
@@ -372,9 +373,22 @@ core::Recording loadMrclam(const std::string& dir, const MrclamOptions& options,
   rec.measurement = std::make_shared<models::RangeBearingModel>();
 
   const std::map<int, int> subject_of = readBarcodes(dir + "/Barcodes.dat");
-  rec.truth_landmarks = readLandmarkTruth(dir + "/Landmark_Groundtruth.dat");
+  std::map<int, double> survey_sigma;
+  rec.truth_landmarks = readLandmarkTruth(dir + "/Landmark_Groundtruth.dat", &survey_sigma);
+  for (int subject : options.known_subjects) {
+    const auto it = rec.truth_landmarks.find(subject);
+    if (it == rec.truth_landmarks.end())
+      throw core::InputError(dir + "/Landmark_Groundtruth.dat", 0,
+                             "expected landmark subject " + std::to_string(subject) +
+                                 " (--known-landmarks) in the survey");
+    rec.known[subject] = core::KnownLandmark{it->second, survey_sigma[subject]};
+  }
   const std::string odometry_path = dir + "/" + robot + "_Odometry.dat";
-  const std::vector<OdometryRow> odometry = readOdometry(odometry_path, &report);
+  std::vector<OdometryRow> odometry = readOdometry(odometry_path, &report);
+  for (OdometryRow& row : odometry) {
+    row.v *= options.v_scale;
+    row.w *= options.w_scale;
+  }
   const std::vector<Sighting> sightings =
       readSightings(dir + "/" + robot + "_Measurement.dat", subject_of, &report);
 
@@ -390,6 +404,68 @@ core::Recording loadMrclam(const std::string& dir, const MrclamOptions& options,
                       .asDiagonal();
   if (report_out) *report_out = report;
   return rec;
+}
+
+}  // namespace ocslam::io
+
+namespace ocslam::io {
+
+OdometryScale fitOdometryScale(const std::string& dir, int excluded_robot) {
+  OdometryScale fit;
+  double cv = 0, mv = 0, cw = 0, mw = 0;  // sum c m and sum c^2 of v and of w
+  for (int r = 1; r <= kRobotCount; ++r) {
+    if (r == excluded_robot) continue;
+    const std::string robot = dir + "/Robot" + std::to_string(r);
+    if (!std::filesystem::exists(robot + "_Groundtruth.dat") ||
+        !std::filesystem::exists(robot + "_Odometry.dat"))
+      continue;
+    MrclamReport unused;
+    const std::vector<OdometryRow> odo = readOdometry(robot + "_Odometry.dat", &unused);
+    const std::vector<ViconRow> vicon = readVicon(robot + "_Groundtruth.dat");
+    if (odo.size() < 2 || vicon.size() < 2) continue;
+    ViconInterpolator track(vicon);
+    const double t0 = std::max(odo.front().t, vicon.front().t);
+    const double t1 = std::min(odo.back().t, vicon.back().t);
+    std::size_t i = 0;  // the odometry row in force at the window's start
+    int windows = 0;
+    for (double a = t0; a + 1.0 <= t1; a += 1.0) {
+      const double b = a + 1.0;
+      // Commanded v and w integrated over [a, b]: each row holds until the next one.
+      double iv = 0, iw = 0;
+      while (i + 1 < odo.size() && odo[i + 1].t <= a) ++i;
+      for (std::size_t j = i; j < odo.size() && odo[j].t < b; ++j) {
+        const double s = std::max(a, odo[j].t);
+        const double e = j + 1 < odo.size() ? std::min(b, odo[j + 1].t) : b;
+        if (e > s) {
+          iv += odo[j].v * (e - s);
+          iw += odo[j].w * (e - s);
+        }
+      }
+      bool clamped = false;
+      int line = 0;
+      const core::Pose2 pa = track.at(a, &clamped, &line), pb = track.at(b, &clamped, &line);
+      const double mid = pa(2) + 0.5 * core::wrapAngle(pb(2) - pa(2));
+      const double forward = (pb - pa).head<2>().dot(Eigen::Vector2d(std::cos(mid), std::sin(mid)));
+      const double turned = core::wrapAngle(pb(2) - pa(2));
+      if (!std::isfinite(forward) || !std::isfinite(turned)) continue;
+      cv += iv * forward;
+      mv += iv * iv;
+      cw += iw * turned;
+      mw += iw * iw;
+      ++windows;
+    }
+    if (windows > 0) {
+      fit.robots.push_back(r);
+      fit.windows += windows;
+    }
+  }
+  if (fit.robots.empty() || mv <= 0 || mw <= 0)
+    throw core::InputError(dir, 0,
+                           "expected another robot with Robot<N>_Groundtruth.dat and odometry to "
+                           "fit the odometry scale on (--odometry-scale auto)");
+  fit.v_scale = cv / mv;
+  fit.w_scale = cw / mw;
+  return fit;
 }
 
 }  // namespace ocslam::io

@@ -37,7 +37,32 @@ struct MrclamOptions {
   /// the first odometry time (sub-millimetre survey), else (0, 0, 0), which then defines the frame.
   double start_sigma_xy = 1e-3;   ///< m
   double start_sigma_phi = 1e-3;  ///< rad
+  /// Landmark subjects whose surveyed positions (Landmark_Groundtruth.dat) become KNOWN
+  /// landmarks, as a corner log's KNOWN lines: MAP priors and the `known` scoring set. Their
+  /// sigma is the larger surveyed sd, at least kMinKnownSigma. Each must be in the survey.
+  std::vector<int> known_subjects;
+  /// Scales applied to the commanded odometry (v' = v_scale v, w' = w_scale w) before anything
+  /// else; see fitOdometryScale for calibrated values.
+  double v_scale = 1.0, w_scale = 1.0;
 };
+
+/// The smallest sigma a KNOWN landmark from the survey gets (m): the survey lists 0 for some.
+inline constexpr double kMinKnownSigma = 1e-3;
+
+/// Odometry scales fitted against Vicon (docs/datasets.md, "MRCLAM odometry calibration").
+struct OdometryScale {
+  double v_scale = 1.0, w_scale = 1.0;
+  std::vector<int> robots;  ///< the robots the fit used
+  int windows = 0;          ///< 1 s windows in the fit
+};
+
+/// Fits v and w scales on every robot of `dir` except `excluded_robot` that has a ground truth
+/// file: over consecutive 1 s windows, the Vicon forward displacement (along the mid-window
+/// heading) against the integrated commanded v, and the wrapped Vicon heading change against the
+/// integrated commanded w; each scale is the least-squares slope through the origin over all
+/// windows of those robots. Never uses the excluded robot's truth. Throws core::InputError if no
+/// other robot has ground truth.
+OdometryScale fitOdometryScale(const std::string& dir, int excluded_robot);
 
 /// What the loader read and what it dropped.
 struct MrclamReport {

@@ -12,6 +12,25 @@
 namespace ocslam::replay {
 namespace {
 
+// The landmark ids to score for --landmarks (empty: all): known, unknown (every landmark that is
+// not KNOWN), all, or auto (known for a MAP reference of a recording with KNOWN lines, else all).
+std::vector<int> scoredLandmarks(const core::Recording& rec, const std::string& landmarks,
+                                 bool map_reference,
+                                 const std::map<int, Eigen::Vector2d>& candidates) {
+  if (landmarks != "known" && landmarks != "unknown" && landmarks != "all" && landmarks != "auto")
+    throw std::invalid_argument("--landmarks must be known, unknown, all or auto");
+  std::vector<int> ids;
+  if (landmarks == "known" || (landmarks == "auto" && map_reference && !rec.known.empty())) {
+    for (const auto& [id, k] : rec.known) ids.push_back(id);
+    if (ids.empty()) throw std::invalid_argument("--landmarks known: no KNOWN landmarks");
+  } else if (landmarks == "unknown") {
+    for (const auto& [id, p] : candidates)
+      if (!rec.known.count(id)) ids.push_back(id);
+    if (ids.empty()) throw std::invalid_argument("--landmarks unknown: every landmark is KNOWN");
+  }
+  return ids;
+}
+
 std::string timeText(double t) {
   char buf[40];
   std::snprintf(buf, sizeof buf, "%.10g", t);
@@ -38,14 +57,11 @@ eval::Reference mapReference(const core::Recording& rec, const ReferenceRequest&
                                  " of the input), found t = " + timeText(tr) +
                                  ": the reference belongs to another recording");
   }
-  const std::string& landmarks = request.landmarks;
-  if (landmarks != "known" && landmarks != "all" && landmarks != "auto")
-    throw std::invalid_argument("--landmarks must be known, all or auto");
-  const bool known_only = landmarks == "known" || (landmarks == "auto" && !rec.known.empty());
-  std::vector<int> ids;
-  if (known_only)
-    for (const auto& [id, k] : rec.known) ids.push_back(id);
-  if (known_only && ids.empty()) throw std::invalid_argument("--landmarks known: no KNOWN lines");
+  const std::vector<int> ids = scoredLandmarks(rec, request.landmarks, true, [&] {
+    std::map<int, Eigen::Vector2d> m;
+    for (const auto& [id, l] : ref.landmarks) m[id] = l.p;
+    return m;
+  }());
   std::vector<core::Pose2> poses;
   for (const batch::ReferencePose& p : ref.poses) poses.push_back(p.x);
   if (poses.size() > rec.steps.size()) poses.resize(rec.steps.size());  // --max-poses
@@ -67,7 +83,11 @@ std::optional<eval::Reference> selectReference(const io::Dataset& data,
     if (fixes.empty()) throw std::invalid_argument("--gps dataset: this dataset has no GPS");
     return eval::gpsReference(rec, fixes, request.gps_max_dt, request.gps_max_gap);
   }
-  if (rec.hasTruth()) return eval::truthReference(rec);
+  if (rec.hasTruth()) {
+    eval::Reference truth = eval::truthReference(rec);
+    truth.scored_landmarks = scoredLandmarks(rec, request.landmarks, false, rec.truth_landmarks);
+    return truth;
+  }
   return std::nullopt;
 }
 
