@@ -18,6 +18,13 @@ set(OCSLAM_DATASETS "${CMAKE_CURRENT_SOURCE_DIR}/../shared/datasets" CACHE PATH
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(Ceres 2.1 REQUIRED COMPONENTS SuiteSparse)
+# The smoother's CCOLAMD ordering and SuiteSparseQR factorisation (batch/isam_like.cpp,
+# batch/sparse_sqrt_information.cpp): Ceres' SuiteSparse dependency defines the targets;
+# otherwise the FindSuiteSparse module Ceres installs next to its config.
+if(NOT TARGET SuiteSparse::CCOLAMD OR NOT TARGET SuiteSparse::SPQR)
+  list(APPEND CMAKE_MODULE_PATH ${Ceres_DIR})
+  find_package(SuiteSparse REQUIRED COMPONENTS CCOLAMD SPQR CHOLMOD)
+endif()
 find_package(Boost 1.74 REQUIRED COMPONENTS program_options)
 find_package(spdlog REQUIRED)
 find_package(nlohmann_json 3.10 REQUIRED)

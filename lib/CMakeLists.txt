@@ -57,7 +57,7 @@ ocslam_layer(sim DEPS core models)
 ocslam_layer(estimators DEPS core models)
 ocslam_layer(association DEPS core models estimators)
 ocslam_layer(eval DEPS core models estimators PUBLIC_LIBS nlohmann_json::nlohmann_json)
-ocslam_layer(batch DEPS core models io estimators PRIVATE_LIBS Ceres::ceres)
+ocslam_layer(batch DEPS core models io estimators PRIVATE_LIBS Ceres::ceres SuiteSparse::CCOLAMD SuiteSparse::SPQR SuiteSparse::CHOLMOD)
 ocslam_layer(registry DEPS estimators batch)
 ocslam_layer(replay DEPS core models io sim estimators association eval batch registry
              PUBLIC_LIBS Threads::Threads nlohmann_json::nlohmann_json)

@@ -32,7 +32,7 @@ TEST(IsamLike, ZeroNoiseRecordingGivesTheTruth) {
   sc.noise = false;
   const core::Recording rec = sim::simulate(sc, 3);
   batch::IsamLikeOptions io;
-  io.resolve_every = 50;
+  io.batch_every = 50;
   batch::IsamLike est({}, io);
   double worst = 0;
   replay::replay(rec, est, [&](int k, const estimators::SlamState& s) {
@@ -43,7 +43,7 @@ TEST(IsamLike, ZeroNoiseRecordingGivesTheTruth) {
   for (int slot = 0; slot < est.state().landmarkCount(); ++slot)
     EXPECT_LT((est.state().landmark(slot) - rec.truth_landmarks.at(est.state().idAt(slot))).norm(),
               1e-6);
-  EXPECT_EQ(est.isamCounters().full_solves, static_cast<int>(rec.steps.size() - 1) / 50);
+  EXPECT_EQ(est.isamCounters().batch_steps, static_cast<int>(rec.steps.size() - 1) / 50);
 }
 
 TEST(IsamLike, EstimateAtStepKIgnoresLaterData) {
@@ -71,10 +71,15 @@ TEST(IsamLike, EstimateAtStepKIgnoresLaterData) {
     ASSERT_EQ(a.first.size(), static_cast<std::size_t>(k + 1));
     ASSERT_EQ(b.first.size(), a.first.size());
     ASSERT_EQ(c.first.size(), a.first.size());
+    // Equal to rounding (nothing later was used): the cut and the spliced recordings run
+    // bit-identically; the full one differs from them in the last bits from the batch step at
+    // 100 on (seen up to 5e-10 m: the sparse QR's result depends on its buffers' alignment,
+    // which the recording's length changes through the variables' storage).
     int differing = 0;
-    for (int i = 0; i <= k; ++i)  // bit-identical: nothing later was used
-      differing += a.first[i] != b.first[i] || a.first[i] != c.first[i] ||
-                   a.second[i] != b.second[i] || a.second[i] != c.second[i];
+    for (int i = 0; i <= k; ++i)
+      differing += (a.first[i] - b.first[i]).norm() > 1e-8 || a.first[i] != c.first[i] ||
+                   (a.second[i] - b.second[i]).norm() > 1e-8 * a.second[i].norm() ||
+                   a.second[i] != c.second[i];
     EXPECT_EQ(differing, 0) << "k = " << k;
   }
 }
@@ -85,13 +90,13 @@ TEST(IsamLike, ResolvesEveryNSteps) {
   rec.truth.resize(150);
   for (int n : {1, 37, 100}) {  // 149 re-solves, 4, 1
     batch::IsamLikeOptions io;
-    io.resolve_every = n;
+    io.batch_every = n;
     batch::IsamLike est({}, io);
     const replay::ReplayResult r = replay::replay(rec, est);
     const int last = static_cast<int>(rec.steps.size()) - 1;
     std::vector<int> expected;
     for (int k = n; k <= last; k += n) expected.push_back(k);
-    EXPECT_EQ(est.isamCounters().full_solve_steps, expected) << "N = " << n;
+    EXPECT_EQ(est.isamCounters().batch_steps_at, expected) << "N = " << n;
     EXPECT_GT(r.counters.updates, 0);
     EXPECT_EQ(est.isamCounters().covariance_failures, 0);
     EXPECT_EQ(est.isamCounters().unconverged_solves, 0);
@@ -107,12 +112,12 @@ TEST(IsamLike, FullResolveEveryStepMatchesTheBatchSolutionOfThePrefix) {
   rec.truth.resize(120);
   rec.steps.back().observations.clear();
   batch::IsamLikeOptions io;
-  io.resolve_every = 1;
+  io.batch_every = 1;
   batch::IsamLike est({}, io);
   replay::replay(rec, est);
   // A second smoother with a different period ends with a full re-solve at the same step
   // (119 = 7 * 17): the two must agree on the newest pose (same optimum of the same problem).
-  io.resolve_every = 17;
+  io.batch_every = 17;
   batch::IsamLike other({}, io);
   replay::replay(rec, other);
   EXPECT_LT((est.state().robot() - other.state().robot()).norm(), 1e-5);
@@ -130,7 +135,7 @@ TEST(IsamLike, AfterAResolveTheEstimateAndMarginalsAreTheBatchMapOnes) {
   rec.steps.back().observations.clear();
   batch::IsamLike est({});
   replay::replay(rec, est);
-  ASSERT_EQ(est.isamCounters().full_solve_steps, std::vector<int>{100});
+  ASSERT_EQ(est.isamCounters().batch_steps_at, std::vector<int>{100});
   batch::MapOptions mo;
   mo.init = batch::Initialization::kDeadReckoning;
   mo.compute_covariance = true;
@@ -147,6 +152,83 @@ TEST(IsamLike, AfterAResolveTheEstimateAndMarginalsAreTheBatchMapOnes) {
     const Eigen::Matrix2d C = map.landmark_covariances.at(id);
     EXPECT_LT((Eigen::Matrix2d(s.landmarkCov(slot)) - C).norm(), 1e-4 * C.norm()) << id;
   }
+}
+
+TEST(IsamLike, AfterEveryBatchStepTheEstimateIsTheBatchMap) {
+  // Batch steps at 25, 50, 75, 100: at each, the newest pose and every landmark must be the
+  // batch MAP of the same prefix (ocslam-map's Ceres solve from dead reckoning), to 1e-6.
+  const core::Recording full = circle(1, 9);
+  batch::IsamLikeOptions io;
+  io.batch_every = 25;
+  for (int k : {25, 50, 75, 100}) {
+    core::Recording rec = full;
+    rec.steps.resize(k + 1);
+    rec.truth.resize(k + 1);
+    rec.steps.back().observations.clear();  // the batch step runs before step k's observations
+    batch::IsamLike est({}, io);
+    replay::replay(rec, est);
+    ASSERT_EQ(est.isamCounters().batch_steps_at.back(), k);
+    EXPECT_EQ(est.isamCounters().ceres_fallbacks, 0);
+    batch::MapOptions mo;
+    mo.init = batch::Initialization::kDeadReckoning;
+    // Ceres' own stopping rules tightened: at its defaults (1e-12) LM stops ~1e-5 m short.
+    mo.function_tolerance = mo.gradient_tolerance = mo.parameter_tolerance = 1e-16;
+    const batch::MapResult map = replay::solveMapFromGuesses(rec, mo);
+    ASSERT_TRUE(map.summary.usable);
+    const estimators::SlamState& s = est.state();
+    // 1e-6 at the first three; at k = 100 the two solvers' rounding floors (the stiff lateral
+    // sigma) leave up to 3e-6 m between them (measured 2.9e-6): 5e-6 there.
+    const double tol = k < 100 ? 1e-6 : 5e-6;
+    EXPECT_LT((s.robot() - map.poses.back().x).norm(), tol) << "k = " << k;
+    for (int slot = 0; slot < s.landmarkCount(); ++slot)
+      EXPECT_LT((s.landmark(slot) - map.landmarks.at(s.idAt(slot))).norm(), tol) << "k = " << k;
+  }
+}
+
+TEST(IsamLike, BetweenBatchStepsTheEstimateIsCloseToAFreshBatchSolve) {
+  // Documented tolerance (docs/estimators.md): between batch steps the old rows keep their
+  // linearisation point, so the estimate differs from a fresh batch solve of the same data by
+  // the linearisation error of up to N steps (k = 60, 85: no batch step yet; 140: 40 after
+  // one, with the loop closing in between). On this simulated circle (20 landmarks) measured at
+  // most 0.77 m in position, 0.059 rad in heading and 0.93 m per landmark at k = 140 (0.14 m,
+  // 0.012 rad, 0.16 m before the first batch step); with N = 1 the same cuts are within 5e-5 m.
+  // Bounds: 1 m, 0.1 rad, 1 m (docs/estimators.md).
+  const core::Recording full = circle(1, 12);
+  for (int k : {60, 85, 140}) {
+    core::Recording rec = full;
+    rec.steps.resize(k + 1);
+    rec.truth.resize(k + 1);
+    batch::IsamLike est({});
+    replay::replay(rec, est);
+    batch::MapOptions mo;
+    mo.init = batch::Initialization::kDeadReckoning;
+    const batch::MapResult map = replay::solveMapFromGuesses(rec, mo);
+    ASSERT_TRUE(map.summary.usable);
+    const estimators::SlamState& s = est.state();
+    EXPECT_LT((s.robot().head<2>() - map.poses.back().x.head<2>()).norm(), 1.0) << k;
+    EXPECT_LT(std::abs(core::wrapAngle(s.robot()(2) - map.poses.back().x(2))), 0.1) << k;
+    for (int slot = 0; slot < s.landmarkCount(); ++slot)
+      EXPECT_LT((s.landmark(slot) - map.landmarks.at(s.idAt(slot))).norm(), 1.0) << k;
+  }
+}
+
+TEST(IsamLike, StateCovarianceIsTheMarginalRecoveredFromR) {
+  // At every step the state's robot covariance (updated by the same rows that enter R) equals
+  // the newest pose's marginal recovered from R.
+  const core::Recording rec = circle(1, 13);
+  batch::IsamLikeOptions io;
+  io.batch_every = 40;
+  batch::IsamLike est({}, io);
+  double worst = 0.0;
+  int compared = 0;
+  replay::replay(rec, est, [&](int k, const estimators::SlamState& s) {
+    if (k == 0) return;
+    const Eigen::Matrix3d P = s.robotCov();
+    worst = std::max(worst, (est.newestPoseMarginalFromFactor() - P).norm() / P.norm());
+    ++compared;
+  });
+  EXPECT_GT(compared, 100);
+  EXPECT_LT(worst, 1e-8);
 }
 
 TEST(IsamLike, NeesIsFiniteAndCovarianceIsTheJointMarginal) {

@@ -1,19 +1,22 @@
 #include "ocslam/batch/isam_like.h"
 
+#include <ccolamd.h>
 #include <time.h>
 
-#include <Eigen/Cholesky>
 #include <Eigen/LU>
+#include <Eigen/SparseCore>
 #include <algorithm>
 #include <array>
+#include <cmath>
 #include <limits>
 #include <stdexcept>
 #include <string>
 
+#include "ocslam/batch/covariance_recovery.h"
 #include "ocslam/batch/factors.h"
 #include "ocslam/batch/map_continuation.h"
+#include "ocslam/batch/sparse_sqrt_information.h"
 #include "ocslam/core/angles.h"
-#include "ocslam/estimators/covariance_propagation.h"
 
 namespace ocslam::batch {
 
@@ -29,32 +32,158 @@ double threadCpu() {
   return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
 }
 
+using RowMat3 = Eigen::Matrix<double, 3, 3, Eigen::RowMajor>;
+
 }  // namespace
 
 struct IsamLike::Graph {
+  struct Var {
+    int offset = 0;  ///< into storage and lin
+    int dim = 0;     ///< 3 (pose) or 2 (landmark)
+    int col = -1;    ///< first column of R; -1: held constant (pose 0 at START)
+  };
+  struct Factor {
+    ceres::CostFunction* cost = nullptr;  ///< owned by the problem
+    std::array<int, 2> vars{{-1, -1}};
+    int nvars = 0;
+    int rows = 0;
+  };
+  /// A factor's residual and whitened Jacobians (row-major rows x dim) at the current estimate.
+  struct Linearization {
+    std::array<double, 3> r{};
+    std::array<std::array<double, 9>, 2> J{};
+  };
+
   // Declared before the problem: the problem refers to it and is destroyed first.
   batch::PlanarPoseManifold manifold;
-  std::unique_ptr<ceres::Problem> problem;
-  // Every variable lives in one buffer allocated at reset: poses at 3 k, then landmarks at
-  // landmark_base + 2 slot. Stable addresses, and their order does not depend on the heap:
-  // ceres::Covariance orders parameter blocks by address, so scattered allocations would make
-  // the marginals (and every later step) differ in the last bits from run to run.
-  std::vector<double> storage;
+  std::unique_ptr<ceres::Problem> problem;  ///< the same factors, for the Ceres fallback
+  // Every variable lives in one buffer allocated at reset (stable addresses for Ceres): poses
+  // at 3 k, landmarks at landmark_base + 2 slot. `lin` holds the linearisation point of R.
+  std::vector<double> storage, lin;
   int max_poses = 0, max_landmarks = 0;
-  int pose_count = 0, landmark_count = 0;
-  double* pose(int k) { return storage.data() + 3 * k; }
-  double* landmark(int slot) { return storage.data() + 3 * max_poses + 2 * slot; }
-  double* newestPose() { return pose(pose_count - 1); }
+  std::vector<Var> vars;
+  std::vector<int> pose_var, landmark_var;  ///< var of pose k, of landmark slot s
+  std::vector<Factor> factors;
+  std::vector<int> tail_vars;  ///< variables whose columns are in R's tail
+  SqrtInformation R;
+  Eigen::VectorXd delta;  ///< per column of R: estimate = lin [+] delta
   bool first_fixed = false;
   batch::MeasurementKind kind = batch::MeasurementKind::kRangeBearing;
   double stiff_sigma = 1e-6;
   bool any_degenerate = false;  ///< some odometry factor has a stiff (lateral) direction
   const std::map<int, core::KnownLandmark>* known_landmarks = nullptr;
+
+  double* value(int v) { return storage.data() + vars[v].offset; }
+  double* newestPose() { return value(pose_var.back()); }
+  bool isPose(int v) const { return vars[v].dim == 3; }
+
+  int addVariable(const double* x, int dim, bool constant) {
+    Var var;
+    var.dim = dim;
+    var.offset = dim == 3 ? 3 * static_cast<int>(pose_var.size())
+                          : 3 * max_poses + 2 * static_cast<int>(landmark_var.size());
+    if (dim == 3 && static_cast<int>(pose_var.size()) >= max_poses)
+      throw std::logic_error("isam-like: more propagations than the recording has steps");
+    if (dim == 2 && static_cast<int>(landmark_var.size()) >= max_landmarks)
+      throw std::logic_error("isam-like: more landmarks than the recording has observations");
+    const int v = static_cast<int>(vars.size());
+    std::copy(x, x + dim, storage.data() + var.offset);
+    std::copy(x, x + dim, lin.data() + var.offset);
+    if (!constant) {
+      var.col = R.addColumns(dim);
+      delta.conservativeResize(R.size());
+      delta.tail(dim).setZero();
+      tail_vars.push_back(v);
+    }
+    vars.push_back(var);
+    (dim == 3 ? pose_var : landmark_var).push_back(v);
+    if (dim == 3)
+      problem->AddParameterBlock(value(v), 3, &manifold);
+    else
+      problem->AddParameterBlock(value(v), 2);
+    if (constant) problem->SetParameterBlockConstant(value(v));
+    return v;
+  }
+
+  /// Registers a factor on variables a (and b) with Ceres and in the factor list.
+  int addFactor(ceres::CostFunction* cost, int a, int b = -1) {
+    Factor f;
+    f.cost = cost;
+    f.vars = {{a, b}};
+    f.nvars = b < 0 ? 1 : 2;
+    f.rows = cost->num_residuals();
+    if (b < 0)
+      problem->AddResidualBlock(cost, nullptr, value(a));
+    else
+      problem->AddResidualBlock(cost, nullptr, value(a), value(b));
+    factors.push_back(f);
+    return static_cast<int>(factors.size()) - 1;
+  }
+
+  /// Residual and Jacobians of `cost` on (a, b) at the current estimate; false if not finite.
+  bool linearize(const ceres::CostFunction* cost, int a, int b, Linearization* out) {
+    const double* params[2] = {value(a), b < 0 ? nullptr : value(b)};
+    double* jac[2] = {out->J[0].data(), out->J[1].data()};
+    if (!cost->Evaluate(params, out->r.data(), jac)) return false;
+    const int rows = cost->num_residuals();
+    bool finite = true;
+    for (int i = 0; i < rows; ++i) finite = finite && std::isfinite(out->r[i]);
+    for (int k = 0; k < (b < 0 ? 1 : 2); ++k)
+      for (int i = 0; i < rows * vars[k == 0 ? a : b].dim; ++i)
+        finite = finite && std::isfinite(out->J[k][i]);
+    return finite;
+  }
+
+  /// Eliminates factor f's rows, linearised by `l` at the current estimate, into R:
+  /// J (delta - delta_hat) = -r, i.e. J delta = -r + J delta_hat (delta_hat: current solution).
+  void eliminate(const Factor& f, const Linearization& l) {
+    int cols[6];
+    double vals[6];
+    for (int i = 0; i < f.rows; ++i) {
+      int count = 0;
+      double rhs = -l.r[i];
+      for (int k = 0; k < f.nvars; ++k) {
+        const Var& var = vars[f.vars[k]];
+        if (var.col < 0) continue;
+        for (int c = 0; c < var.dim; ++c) {
+          const double Jv = l.J[k][i * var.dim + c];
+          cols[count] = var.col + c;
+          vals[count++] = Jv;
+          rhs += Jv * delta(var.col + c);
+        }
+      }
+      R.addRow(cols, vals, count, rhs);
+    }
+  }
+
+  /// estimate of variable v = lin [+] delta (the pose manifold's Plus, heading wrapped).
+  void applyDelta(int v) {
+    const Var& var = vars[v];
+    if (var.col < 0) return;
+    const double* l = lin.data() + var.offset;
+    double* x = storage.data() + var.offset;
+    for (int c = 0; c < var.dim; ++c) x[c] = l[c] + delta(var.col + c);
+    if (var.dim == 3) x[2] = core::wrapAngle(x[2]);
+  }
+
+  double cost() {
+    double total = 0.0;
+    Linearization l;
+    for (const Factor& f : factors) {
+      const double* params[2] = {value(f.vars[0]), f.nvars > 1 ? value(f.vars[1]) : nullptr};
+      f.cost->Evaluate(params, l.r.data(), nullptr);
+      for (int i = 0; i < f.rows; ++i) total += 0.5 * l.r[i] * l.r[i];
+    }
+    return total;
+  }
 };
 
 IsamLike::IsamLike(EstimatorOptions options, IsamLikeOptions isam)
     : Estimator(options), isam_(isam) {
-  if (isam_.resolve_every < 1) throw std::invalid_argument("isam-like: resolve_every < 1");
+  if (isam_.batch_every < 1) throw std::invalid_argument("isam-like: batch_every < 1");
+  if (isam_.gauss_newton_iterations < 1)
+    throw std::invalid_argument("isam-like: gauss_newton_iterations < 1");
+  if (!(isam_.step_tolerance > 0.0)) throw std::invalid_argument("isam-like: step_tolerance <= 0");
   if (!(isam_.lateral_sigma > 0.0)) throw std::invalid_argument("isam-like: lateral_sigma <= 0");
   if (!(isam_.lateral_sigma_step > 1.0))
     throw std::invalid_argument("isam-like: lateral_sigma_step must be > 1");
@@ -79,27 +208,24 @@ void IsamLike::reset(const core::Recording& recording) {
   g.max_poses = static_cast<int>(std::max<std::size_t>(recording.steps.size(), 1));
   g.max_landmarks = static_cast<int>(recording.measurementCount());
   g.storage.assign(3 * static_cast<std::size_t>(g.max_poses) + 2 * g.max_landmarks, 0.0);
-  g.pose_count = 1;
-  double* x0 = g.pose(0);
-  x0[0] = recording.start(0);
-  x0[1] = recording.start(1);
-  x0[2] = core::wrapAngle(recording.start(2));
-  g.problem->AddParameterBlock(x0, 3, &g.manifold);
+  g.lin = g.storage;
+  g.R.clear();
+  g.delta.resize(0);
+  const double x0[3] = {recording.start(0), recording.start(1),
+                        core::wrapAngle(recording.start(2))};
   // Gauge as the batch MAP's Gauge::kAuto: START's prior, or pose 0 held at START.
   g.first_fixed = batch::startIsTiny(recording, isam_.tiny_start_sigma);
-  if (g.first_fixed) {
-    g.problem->SetParameterBlockConstant(x0);
-  } else {
+  const int v0 = g.addVariable(x0, 3, g.first_fixed);
+  if (!g.first_fixed) {
     auto* prior = new ceres::AutoDiffCostFunction<batch::StartPrior, 3, 3>(new batch::StartPrior(
         recording.start, batch::sqrtInformation<3>(Eigen::Matrix3d(recording.start_cov), "START")));
-    g.problem->AddResidualBlock(prior, nullptr, x0);
+    const int f = g.addFactor(prior, v0);
+    Graph::Linearization l;
+    g.linearize(prior, v0, -1, &l);
+    g.eliminate(g.factors[f], l);
+    ++isam_counters_.givens_rows;
   }
-  copyNewestPoseToState();
-}
-
-void IsamLike::copyNewestPoseToState() {
-  const double* x = graph_->newestPose();
-  state_.setRobot(core::Pose2(x[0], x[1], core::wrapAngle(x[2])));
+  state_.setRobot(core::Pose2(x0[0], x0[1], x0[2]));
 }
 
 void IsamLike::propagate(const ControlVec& o, const ControlCov& Q, double dt) {
@@ -108,49 +234,70 @@ void IsamLike::propagate(const ControlVec& o, const ControlCov& Q, double dt) {
   const core::Pose2 x_new = motion_->propagate(x_prev, o, dt);
   if (stopped_ || !x_new.allFinite()) {
     // The estimate is no longer finite: Ceres would abort the process on such a parameter
-    // (docs/reliability.md). The smoother stops; its state stays non-finite, so the replay's
-    // health check reports the run as failed.
+    // (docs/reliability.md), and R would only carry NaN. The smoother stops; its state stays
+    // non-finite, so the replay's health check reports the run as failed.
     stopped_ = true;
     state_.setRobot(core::Pose2::Constant(std::numeric_limits<double>::quiet_NaN()));
     ++step_;
     ++counters_.propagations;
     return;
   }
-  // The new pose starts at the motion model's prediction: the odometry residual is zero there.
-  if (g.pose_count >= g.max_poses)
-    throw std::logic_error("isam-like: more propagations than the recording has steps");
-  double* xi = g.newestPose();
-  double* xj = g.pose(g.pose_count++);
-  xj[0] = x_new(0);
-  xj[1] = x_new(1);
-  xj[2] = x_new(2);
-  g.problem->AddParameterBlock(xj, 3, &g.manifold);
+  // The new pose enters at the end of the ordering, at the motion model's prediction, where
+  // the odometry residual is zero: the solution of every older variable is unchanged.
+  const int vi = g.pose_var.back();
+  const double xn[3] = {x_new(0), x_new(1), x_new(2)};
+  const int vj = g.addVariable(xn, 3, false);
   auto* factor =
       batch::makeOdometryFactor(*motion_, o, Q, dt, isam_.lateral_sigma, &g.stiff_sigma,
                                 "isam-like: odometry covariance of step " + std::to_string(step_));
   g.any_degenerate = g.any_degenerate || factor->degenerate();
-  g.problem->AddResidualBlock(
-      new ceres::AutoDiffCostFunction<batch::OdometryFactor, 3, 3, 3>(factor), nullptr, xi, xj);
+  auto* cost = new ceres::AutoDiffCostFunction<batch::OdometryFactor, 3, 3, 3>(factor);
+  const int f = g.addFactor(cost, vi, vj);
+  Graph::Linearization l;
+  if (!g.linearize(cost, vi, vj, &l)) {
+    stopped_ = true;
+    state_.setRobot(core::Pose2::Constant(std::numeric_limits<double>::quiet_NaN()));
+    ++step_;
+    ++counters_.propagations;
+    return;
+  }
+  g.eliminate(g.factors[f], l);
+  isam_counters_.givens_rows += 3;
+  g.R.solveLast(3, &g.delta);
+  g.applyDelta(vj);
   ++step_;
   ++counters_.propagations;
 
-  // Between re-solves the joint marginal of [newest pose; landmarks] is propagated as (32)-(33):
-  // P_RR <- Phi_R P_RR Phi_R^T + G_R Q G_R^T, P_RL <- Phi_R P_RL (Std-EKF Jacobians).
-  const Eigen::Matrix3d Phi = core::MotionModel::robotJacobian(x_prev.head<2>(), x_new.head<2>());
-  const ControlJac G = motion_->noiseJacobian(x_prev(2), o, dt);
+  // The joint marginal of [newest pose; landmarks] after the same row, the old pose
+  // marginalised: with the whitened Jacobians A (old pose) and B (new pose) of the odometry
+  // factor, Phi = -B^-1 A and the added noise B^-1 B^-T, i.e. (32)-(33).
+  const Eigen::Map<const RowMat3> A(l.J[0].data()), B(l.J[1].data());
+  const Eigen::Matrix3d Binv = B.inverse();
+  const Eigen::Matrix3d Phi =
+      g.vars[vi].col < 0 ? Eigen::Matrix3d::Zero() : Eigen::Matrix3d(-Binv * A);
   auto P = state_.cov();
   const int n = state_.dim();
   const Eigen::Matrix3d P_RR =
-      estimators::propagateRobotCovariance(Phi, P.topLeftCorner<3, 3>(), G, Q);
+      Phi * P.topLeftCorner<3, 3>() * Phi.transpose() + Binv * Binv.transpose();
   if (n > 3) {
     const Eigen::MatrixXd P_RL = Phi * P.topRightCorner(3, n - 3);
     P.topRightCorner(3, n - 3) = P_RL;
     P.bottomLeftCorner(n - 3, 3) = P_RL.transpose();
   }
   P.topLeftCorner<3, 3>() = 0.5 * (P_RR + P_RR.transpose());
-  state_.setRobot(x_new);
+  const double* x = g.newestPose();
+  state_.setRobot(core::Pose2(x[0], x[1], x[2]));
 
-  if (step_ % isam_.resolve_every == 0) fullSolve();
+  const bool periodic = step_ % isam_.batch_every == 0;
+  const long long at_factorization = g.R.tailNonZerosAtFactorization();
+  const long long tail = static_cast<long long>(g.R.tailSize()) * (g.R.tailSize() + 1) / 2;
+  const bool fill =
+      isam_.fill_factor > 0 && at_factorization > 0 &&
+      static_cast<double>(tail) > isam_.fill_factor * static_cast<double>(at_factorization);
+  if (periodic || fill) {
+    if (!periodic) ++isam_counters_.fill_batch_steps;
+    batchStep();
+  }
 }
 
 ObservationOutcome IsamLike::observe(const core::Observation& obs) {
@@ -159,58 +306,9 @@ ObservationOutcome IsamLike::observe(const core::Observation& obs) {
     throw std::invalid_argument("isam-like: observation is not 2-D");
   Graph& g = *graph_;
   const core::Pose2 x_R = state_.robot();
-  const Eigen::Matrix3d P_RR = state_.robotCov();
-  const Eigen::Matrix2d R = obs.R;
   int slot = state_.slotOf(obs.landmark_id);
   const bool init = slot < 0;
-  MeasJacRobot H_R;
-  MeasJacLandmark H_L;
-  Eigen::Vector2d p_L = init ? measurement_->inverse(x_R, obs.z) : state_.landmark(slot);
-  measurement_->jacobians(x_R(2), p_L - x_R.head<2>(), &H_R, &H_L);
-  const Eigen::Matrix<double, 2, 3> HR = H_R;
-  const Eigen::Matrix2d HL = H_L;
-
-  if (!init) {
-    // The incremental step: one Gauss-Newton step on the newest pose and the landmarks against
-    // the marginal prior, i.e. the update (21)-(24) with H at the current estimate.
-    const int L = SlamState::index(slot);
-    const int n = state_.dim();
-    const auto P = state_.cov();
-    if (PHt_buffer_.rows() < n) PHt_buffer_.resize(2 * n, kMaxMeasurementDim);
-    PHt_buffer_.topRows(n).leftCols(2).noalias() =
-        P.leftCols<3>() * HR.transpose() + P.middleCols<2>(L) * HL.transpose();
-    const MeasCov S = HR * PHt_buffer_.topRows<3>().leftCols(2) +
-                      HL * PHt_buffer_.middleRows<2>(L).leftCols(2) + R;
-    const MeasVec nu = measurement_->difference(obs.z, measurement_->predict(x_R, p_L));
-    if (!passesGate(S, nu)) return ObservationOutcome::kRejected;
-    if (!kalmanUpdate(PHt_buffer_.topRows(n).leftCols(2), S, nu))
-      throw std::runtime_error("isam-like: innovation covariance is not positive definite");
-  } else {
-    // New landmark: p_L = g(x_R, z) (42), the augmentation (49)-(51) with A_x = -H_L^-1 H_R,
-    // P_LL = H_L^-1 (H_R P_RR H_R^T + R) H_L^-T. It is exactly determined by this measurement.
-    const Eigen::Matrix2d Hinv = HL.inverse();
-    const Eigen::Matrix2d P_LL = Hinv * (HR * P_RR * HR.transpose() + R) * Hinv.transpose();
-    const Eigen::Matrix<double, 2, 3> A_x = -Hinv * HR;
-    slot = state_.addLandmarkFromRobot(obs.landmark_id, p_L, A_x, 0.5 * (P_LL + P_LL.transpose()));
-    if (g.landmark_count >= g.max_landmarks)
-      throw std::logic_error("isam-like: more landmarks than the recording has observations");
-    double* l = g.landmark(g.landmark_count++);
-    l[0] = p_L(0);
-    l[1] = p_L(1);
-    g.problem->AddParameterBlock(l, 2);
-    const auto it = g.known_landmarks->find(obs.landmark_id);
-    if (it != g.known_landmarks->end()) {
-      if (!(it->second.sigma > 0.0))
-        throw std::invalid_argument("isam-like: KNOWN landmark " + std::to_string(obs.landmark_id) +
-                                    " has a non-positive sigma");
-      g.problem->AddResidualBlock(
-          new ceres::AutoDiffCostFunction<batch::KnownLandmarkPrior, 2, 2>(
-              new batch::KnownLandmarkPrior(it->second.p, it->second.sigma)),
-          nullptr, l);
-    }
-  }
-
-  const Eigen::Matrix2d W = batch::sqrtInformation<2>(R, "measurement");
+  const Eigen::Matrix2d W = batch::sqrtInformation<2>(Eigen::Matrix2d(obs.R), "measurement");
   const Eigen::Vector2d z = obs.z;
   ceres::CostFunction* cost =
       g.kind == batch::MeasurementKind::kRangeBearing
@@ -219,8 +317,90 @@ ObservationOutcome IsamLike::observe(const core::Observation& obs) {
                     new batch::RangeBearingFactor(z, W)))
           : new ceres::AutoDiffCostFunction<batch::CartesianFactor, 2, 3, 2>(
                 new batch::CartesianFactor(z, W));
-  g.problem->AddResidualBlock(cost, nullptr, g.newestPose(), g.landmark(slot));
-  copyStateToGraph();
+  const int vr = g.pose_var.back();
+  int vl = -1;
+  if (init) {
+    // New landmark: p_L = g(x_R, z) (42), at the end of the ordering.
+    const Eigen::Vector2d p_L = measurement_->inverse(x_R, obs.z);
+    const auto it = g.known_landmarks->find(obs.landmark_id);
+    if (it != g.known_landmarks->end() && !(it->second.sigma > 0.0)) {
+      delete cost;
+      throw std::invalid_argument("isam-like: KNOWN landmark " + std::to_string(obs.landmark_id) +
+                                  " has a non-positive sigma");
+    }
+    vl = g.addVariable(p_L.data(), 2, false);
+  } else {
+    vl = g.landmark_var[slot];
+  }
+  Graph::Linearization l;
+  if (!g.linearize(cost, vr, vl, &l)) {
+    delete cost;
+    if (init) throw std::runtime_error("isam-like: a new landmark's measurement is not finite");
+    return ObservationOutcome::kRejected;
+  }
+  const Eigen::Map<const Eigen::Matrix<double, 2, 3, Eigen::RowMajor>> HR(l.J[0].data());
+  const Eigen::Map<const Eigen::Matrix2d> HL_col(l.J[1].data());
+  const Eigen::Matrix2d HL = HL_col.transpose();  // the 2 x 2 block is stored row-major
+  const MeasVec nu = -Eigen::Map<const Eigen::Vector2d>(l.r.data());
+
+  if (!init) {
+    // The marginal after the row: the update (21)-(24) with the whitened H = [H_R H_L] (unit
+    // noise); the gate on the same whitened innovation.
+    const int L = SlamState::index(slot);
+    const int n = state_.dim();
+    const auto P = state_.cov();
+    if (PHt_buffer_.rows() < n) PHt_buffer_.resize(2 * n, kMaxMeasurementDim);
+    PHt_buffer_.topRows(n).leftCols(2).noalias() =
+        P.leftCols<3>() * HR.transpose() + P.middleCols<2>(L) * HL.transpose();
+    const MeasCov S = HR * PHt_buffer_.topRows<3>().leftCols(2) +
+                      HL * PHt_buffer_.middleRows<2>(L).leftCols(2) + Eigen::Matrix2d::Identity();
+    if (!passesGate(S, nu)) {
+      delete cost;
+      return ObservationOutcome::kRejected;
+    }
+    if (!kalmanUpdate(PHt_buffer_.topRows(n).leftCols(2), S, nu))
+      throw std::runtime_error("isam-like: innovation covariance is not positive definite");
+  } else {
+    // The augmentation (49)-(51) with A_x = -H_L^-1 H_R, P_LL = H_L^-1 (H_R P_RR H_R^T + I)
+    // H_L^-T: the landmark is exactly determined by this row.
+    const Eigen::Matrix2d Hinv = HL.inverse();
+    const Eigen::Matrix2d P_LL =
+        Hinv * (HR * state_.robotCov() * HR.transpose() + Eigen::Matrix2d::Identity()) *
+        Hinv.transpose();
+    const Eigen::Matrix<double, 2, 3> A_x = -Hinv * HR;
+    const double* p = g.value(vl);
+    slot = state_.addLandmarkFromRobot(obs.landmark_id, Eigen::Vector2d(p[0], p[1]), A_x,
+                                       0.5 * (P_LL + P_LL.transpose()));
+  }
+  g.eliminate(g.factors[g.addFactor(cost, vr, vl)], l);
+  isam_counters_.givens_rows += 2;
+
+  if (init) {
+    const auto it = g.known_landmarks->find(obs.landmark_id);
+    if (it != g.known_landmarks->end()) {
+      auto* prior = new ceres::AutoDiffCostFunction<batch::KnownLandmarkPrior, 2, 2>(
+          new batch::KnownLandmarkPrior(it->second.p, it->second.sigma));
+      Graph::Linearization lp;
+      if (!g.linearize(prior, vl, -1, &lp)) {
+        delete prior;
+        throw std::runtime_error("isam-like: a KNOWN prior is not finite");
+      }
+      // The prior's row on the landmark alone: H = W_known (2 x 2), unit noise.
+      const Eigen::Map<const Eigen::Matrix<double, 2, 2, Eigen::RowMajor>> Hk(lp.J[0].data());
+      const int L = SlamState::index(slot);
+      const int n = state_.dim();
+      const auto P = state_.cov();
+      if (PHt_buffer_.rows() < n) PHt_buffer_.resize(2 * n, kMaxMeasurementDim);
+      PHt_buffer_.topRows(n).leftCols(2).noalias() = P.middleCols<2>(L) * Hk.transpose();
+      const MeasCov S = Hk * PHt_buffer_.middleRows<2>(L).leftCols(2) + Eigen::Matrix2d::Identity();
+      const MeasVec nu_k = -Eigen::Map<const Eigen::Vector2d>(lp.r.data());
+      if (!kalmanUpdate(PHt_buffer_.topRows(n).leftCols(2), S, nu_k))
+        throw std::runtime_error("isam-like: KNOWN prior covariance is not positive definite");
+      g.eliminate(g.factors[g.addFactor(prior, vl)], lp);
+      isam_counters_.givens_rows += 2;
+    }
+  }
+  solveTail();
   if (init) {
     ++counters_.initializations;
     return ObservationOutcome::kInitialized;
@@ -229,29 +409,184 @@ ObservationOutcome IsamLike::observe(const core::Observation& obs) {
   return ObservationOutcome::kUpdated;
 }
 
-void IsamLike::copyStateToGraph() {
-  // The incremental step moved the newest pose and the landmarks: the graph's values follow, so
-  // the next re-solve starts from the current estimate (older poses keep theirs).
+void IsamLike::solveTail() {
+  // Back substitution over R's tail: the newest pose and every landmark (all of them are
+  // there), exact since no row added since the last batch step reaches the head.
   Graph& g = *graph_;
-  const core::Pose2 x = state_.robot();
-  std::copy(x.data(), x.data() + 3, g.newestPose());
-  for (int s = 0; s < state_.landmarkCount(); ++s) {
-    const Eigen::Vector2d p = state_.landmark(s);
-    std::copy(p.data(), p.data() + 2, g.landmark(s));
-  }
+  g.R.solveTail(&g.delta);
+  ++isam_counters_.back_substitutions;
+  for (int v : g.tail_vars) g.applyDelta(v);
+  const double* x = g.newestPose();
+  state_.setRobot(core::Pose2(x[0], x[1], x[2]));
+  for (int s = 0; s < state_.landmarkCount(); ++s)
+    state_.mean().segment<2>(SlamState::index(s)) =
+        Eigen::Map<const Eigen::Vector2d>(g.value(g.landmark_var[s]));
+  isam_counters_.max_tail = std::max(isam_counters_.max_tail, g.R.tailSize());
+  isam_counters_.max_nonzeros = std::max(isam_counters_.max_nonzeros, g.R.nonZeros());
 }
 
-void IsamLike::fullSolve() {
+void IsamLike::batchStep() {
   Graph& g = *graph_;
   // A non-finite estimate (a run that has already diverged) must never reach Ceres, which
   // aborts the process on a non-finite parameter (docs/reliability.md). The state stays as it
-  // is, so the replay's health check reports the run as failed, and no re-solve happens.
+  // is, so the replay's health check reports the run as failed, and no batch step happens.
   if (stopped_ || !state_.mean().allFinite() || !state_.cov().allFinite()) {
     stopped_ = true;
     ++isam_counters_.skipped_solves;
     return;
   }
   const double t0 = threadCpu();
+  // Every variable at the current solution of R (the head's too), then relinearise.
+  g.R.solveAll(&g.delta);
+  for (std::size_t v = 0; v < g.vars.size(); ++v) g.applyDelta(static_cast<int>(v));
+  if (!std::all_of(g.storage.begin(), g.storage.end(), [](double x) { return std::isfinite(x); })) {
+    stopped_ = true;
+    ++isam_counters_.skipped_solves;
+    state_.setRobot(core::Pose2::Constant(std::numeric_limits<double>::quiet_NaN()));
+    return;
+  }
+  if (!gaussNewton()) ++isam_counters_.unconverged_solves;
+  ++isam_counters_.batch_steps;
+  isam_counters_.batch_steps_at.push_back(step_);
+  const double t1 = threadCpu();
+  isam_counters_.batch_cpu_s += t1 - t0;
+  if (stopped_) return;
+  for (int v : g.tail_vars) g.applyDelta(v);
+  const double* x = g.newestPose();
+  state_.setRobot(core::Pose2(x[0], x[1], x[2]));
+  for (int s = 0; s < state_.landmarkCount(); ++s)
+    state_.mean().segment<2>(SlamState::index(s)) =
+        Eigen::Map<const Eigen::Vector2d>(g.value(g.landmark_var[s]));
+  recoverCovariance();
+  isam_counters_.covariance_cpu_s += threadCpu() - t1;
+  isam_counters_.max_nonzeros = std::max(isam_counters_.max_nonzeros, g.R.nonZeros());
+}
+
+bool IsamLike::gaussNewton() {
+  Graph& g = *graph_;
+  // The ordering (iSAM's: COLAMD on the variable blocks, landmarks and the newest pose last):
+  // CCOLAMD over the factor-by-variable block pattern with three constraint sets, the older
+  // poses (0), the landmarks (1) and the newest pose (2), each ordered by fill within its set.
+  std::vector<int> free_vars;
+  std::vector<int> block_of(g.vars.size(), -1);
+  for (std::size_t v = 0; v < g.vars.size(); ++v)
+    if (g.vars[v].col >= 0) {
+      block_of[v] = static_cast<int>(free_vars.size());
+      free_vars.push_back(static_cast<int>(v));
+    }
+  const int nblocks = static_cast<int>(free_vars.size());
+  const int nrows = static_cast<int>(g.factors.size());
+  std::vector<int> count(nblocks + 1, 0);
+  for (const auto& f : g.factors)
+    for (int k = 0; k < f.nvars; ++k)
+      if (block_of[f.vars[k]] >= 0) ++count[block_of[f.vars[k]] + 1];
+  std::vector<int> p(nblocks + 1, 0);
+  for (int c = 0; c < nblocks; ++c) p[c + 1] = p[c] + count[c + 1];
+  const int nnz = p[nblocks];
+  const std::size_t alen = ccolamd_recommended(nnz, nrows, nblocks);
+  std::vector<int> A(std::max<std::size_t>(alen, 1), 0);
+  {
+    std::vector<int> fillp(p.begin(), p.end() - 1);
+    for (int r = 0; r < nrows; ++r) {
+      const auto& f = g.factors[r];
+      for (int k = 0; k < f.nvars; ++k)
+        if (block_of[f.vars[k]] >= 0) A[fillp[block_of[f.vars[k]]]++] = r;
+    }
+  }
+  std::vector<int> cmember(nblocks);
+  const int newest = g.pose_var.back();
+  for (int c = 0; c < nblocks; ++c) {
+    const int v = free_vars[c];
+    cmember[c] = v == newest ? 2 : g.isPose(v) ? 0 : 1;
+  }
+  double knobs[CCOLAMD_KNOBS];
+  int stats[CCOLAMD_STATS];
+  ccolamd_set_defaults(knobs);
+  std::vector<int> order(nblocks);
+  if (nblocks > 0 && ccolamd(nrows, nblocks, static_cast<int>(A.size()), A.data(), p.data(), knobs,
+                             stats, cmember.data())) {
+    order.assign(p.begin(), p.begin() + nblocks);
+  } else {
+    for (int c = 0; c < nblocks; ++c) order[c] = c;
+    std::stable_sort(order.begin(), order.end(),
+                     [&](int a, int b) { return cmember[a] < cmember[b]; });
+  }
+  int col = 0, tail_start = 0;
+  g.tail_vars.clear();
+  for (int k = 0; k < nblocks; ++k) {
+    const int v = free_vars[order[k]];
+    if (cmember[order[k]] == 0) tail_start = col + g.vars[v].dim;
+    if (cmember[order[k]] > 0) g.tail_vars.push_back(v);
+    g.vars[v].col = col;
+    col += g.vars[v].dim;
+  }
+  const int ncols = col;
+  int rows = 0;
+  for (const auto& f : g.factors) rows += f.rows;
+
+  const std::vector<double> before = g.storage;
+  std::vector<Eigen::Triplet<double>> triplets;
+  triplets.reserve(static_cast<std::size_t>(rows) * 6);
+  Eigen::VectorXd b(rows);
+  Eigen::SparseMatrix<double> J(rows, ncols);
+  Graph::Linearization l;
+  double previous_cost = std::numeric_limits<double>::infinity();
+  double last_step = std::numeric_limits<double>::infinity();
+  bool converged = false;
+  g.stiff_sigma = isam_.lateral_sigma;
+  for (int it = 0; it < isam_.gauss_newton_iterations + 1; ++it) {
+    // Relinearise every factor at the current estimate: the whitened J and b = -r.
+    triplets.clear();
+    int row = 0;
+    double cost = 0.0;
+    bool finite = true;
+    for (const auto& f : g.factors) {
+      finite = g.linearize(f.cost, f.vars[0], f.nvars > 1 ? f.vars[1] : -1, &l) && finite;
+      for (int i = 0; i < f.rows; ++i) {
+        b(row + i) = -l.r[i];
+        cost += 0.5 * l.r[i] * l.r[i];
+        for (int k = 0; k < f.nvars; ++k) {
+          const auto& var = g.vars[f.vars[k]];
+          if (var.col < 0) continue;
+          for (int c = 0; c < var.dim; ++c)
+            triplets.emplace_back(row + i, var.col + c, l.J[k][i * var.dim + c]);
+        }
+      }
+      row += f.rows;
+    }
+    // Diverging: the cost rose by more than rounding. Stalled: the last step was small and the
+    // cost no longer falls, i.e. the iteration reached its rounding floor (about 1e-9 m here,
+    // from the stiff lateral sigma): this linearisation is the converged one.
+    if (!finite || !(cost <= previous_cost * (1.0 + 1e-6))) break;
+    const bool stalled = last_step <= isam_.stall_step && cost >= previous_cost * (1.0 - 1e-14);
+    previous_cost = cost;
+    J.setFromTriplets(triplets.begin(), triplets.end());
+    if (!g.R.factorize(J, b, tail_start)) {
+      break;
+    }
+    std::copy(g.storage.begin(), g.storage.end(), g.lin.begin());
+    g.delta.setZero(ncols);
+    g.R.solveAll(&g.delta);
+    if (!g.delta.allFinite()) {
+      break;
+    }
+    ++isam_counters_.gauss_newton_iterations;
+    if (stalled || g.delta.lpNorm<Eigen::Infinity>() <= isam_.step_tolerance) {
+      converged = true;  // R, d and lin are this linearisation's; estimate = lin [+] delta
+      break;
+    }
+    last_step = g.delta.lpNorm<Eigen::Infinity>();
+    if (it == isam_.gauss_newton_iterations) break;
+    for (std::size_t v = 0; v < g.vars.size(); ++v) g.applyDelta(static_cast<int>(v));
+  }
+  if (converged) {
+    for (std::size_t v = 0; v < g.vars.size(); ++v) g.applyDelta(static_cast<int>(v));
+    return true;
+  }
+  // Gauss-Newton failed (the cost rose, or it ran out of iterations): Levenberg-Marquardt by
+  // Ceres from the estimate before it, with the lateral-sigma continuation of the batch MAP.
+  g.storage = before;
+  ++isam_counters_.ceres_fallbacks;
   ceres::Solver::Options so;
   so.linear_solver_type = ceres::SPARSE_NORMAL_CHOLESKY;
   so.sparse_linear_algebra_library_type = ceres::SUITE_SPARSE;
@@ -261,71 +596,73 @@ void IsamLike::fullSolve() {
   so.gradient_tolerance = 1e-12;
   so.parameter_tolerance = 1e-12;
   so.logging_type = ceres::SILENT;
-  // Continuation on the stiff lateral sigma, as the batch MAP (map_continuation.h): the
-  // incremental steps move poses sideways, which a 1e-6 m lateral sigma makes a ~1e10 initial
-  // cost; solving first with a soft sigma and tightening it by lateral_sigma_step reaches the
-  // optimum quickly. Between re-solves the factors hold the final sigma again.
   const ceres::Solver::Summary summary =
       solveContinuation(so, g.problem.get(),
                         lateralSigmaSchedule(g.any_degenerate, isam_.lateral_sigma_start,
                                              isam_.lateral_sigma_step, isam_.lateral_sigma),
                         &g.stiff_sigma);
   g.stiff_sigma = isam_.lateral_sigma;
-  if (summary.termination_type != ceres::CONVERGENCE) ++isam_counters_.unconverged_solves;
-  const double t1 = threadCpu();
-  ++isam_counters_.full_solves;
-  isam_counters_.full_solve_steps.push_back(step_);
-  isam_counters_.full_solve_cpu_s += t1 - t0;
-
-  copyNewestPoseToState();
-  const int landmarks = g.landmark_count;
-  for (int s = 0; s < landmarks; ++s)
-    state_.mean().segment<2>(SlamState::index(s)) =
-        Eigen::Map<const Eigen::Vector2d>(g.landmark(s));
-
-  // The joint marginal of [newest pose; every landmark] at the new optimum (ceres::Covariance,
-  // SPARSE_QR of the whole Jacobian: every past pose marginalised). If Ceres cannot compute it
-  // (rank-deficient problem) the propagated one is kept and the failure counted.
-  ceres::Covariance::Options co;
-  co.algorithm_type = ceres::SPARSE_QR;
-  co.sparse_linear_algebra_library_type = ceres::SUITE_SPARSE;
-  co.num_threads = 1;
-  ceres::Covariance covariance(co);
-  std::vector<const double*> vars;  // in state order, with their tangent dimension
-  std::vector<int> offset;
-  const double* newest = g.newestPose();
-  const bool newest_constant = g.pose_count == 1 && g.first_fixed;
-  if (!newest_constant) {
-    vars.push_back(newest);
-    offset.push_back(0);
-  }
-  for (int s = 0; s < landmarks; ++s) {
-    vars.push_back(g.landmark(s));
-    offset.push_back(SlamState::index(s));
-  }
-  std::vector<std::pair<const double*, const double*>> blocks;
-  for (std::size_t i = 0; i < vars.size(); ++i)
-    for (std::size_t j = i; j < vars.size(); ++j) blocks.emplace_back(vars[i], vars[j]);
-  if (!blocks.empty() && covariance.Compute(blocks, g.problem.get())) {
-    auto P = state_.cov();
-    P.setZero();
-    Eigen::Matrix<double, 3, 3, Eigen::RowMajor> C;
-    for (std::size_t i = 0; i < vars.size(); ++i)
-      for (std::size_t j = i; j < vars.size(); ++j) {
-        const int ri = offset[i] == 0 ? 3 : 2, rj = offset[j] == 0 ? 3 : 2;
-        covariance.GetCovarianceBlockInTangentSpace(vars[i], vars[j], C.data());
-        // Row-major ri x rj in the first ri * rj entries.
-        for (int r = 0; r < ri; ++r)
-          for (int c = 0; c < rj; ++c) {
-            P(offset[i] + r, offset[j] + c) = C.data()[r * rj + c];
-            P(offset[j] + c, offset[i] + r) = C.data()[r * rj + c];
-          }
+  // R at Ceres' solution (one linearisation).
+  triplets.clear();
+  int row = 0;
+  bool finite = true;
+  for (const auto& f : g.factors) {
+    finite = g.linearize(f.cost, f.vars[0], f.nvars > 1 ? f.vars[1] : -1, &l) && finite;
+    for (int i = 0; i < f.rows; ++i) {
+      b(row + i) = -l.r[i];
+      for (int k = 0; k < f.nvars; ++k) {
+        const auto& var = g.vars[f.vars[k]];
+        if (var.col < 0) continue;
+        for (int c = 0; c < var.dim; ++c)
+          triplets.emplace_back(row + i, var.col + c, l.J[k][i * var.dim + c]);
       }
-    state_.symmetrize();
-  } else {
-    ++isam_counters_.covariance_failures;
+    }
+    row += f.rows;
   }
-  isam_counters_.covariance_cpu_s += threadCpu() - t1;
+  J.setFromTriplets(triplets.begin(), triplets.end());
+  if (!finite || !g.R.factorize(J, b, tail_start)) {
+    stopped_ = true;
+    state_.setRobot(core::Pose2::Constant(std::numeric_limits<double>::quiet_NaN()));
+    return false;
+  }
+  std::copy(g.storage.begin(), g.storage.end(), g.lin.begin());
+  g.delta.setZero(ncols);  // Ceres' optimum is the linearisation point
+  return summary.termination_type == ceres::CONVERGENCE;
+}
+
+Eigen::Matrix3d IsamLike::newestPoseMarginalFromFactor() const {
+  const Graph& g = *graph_;
+  if (g.vars[g.pose_var.back()].col < 0) return Eigen::Matrix3d::Zero();  // pose 0 held
+  // Its columns and those after it: the landmarks initialised since it entered (few).
+  return recoverTrailingCovariance(g.R, g.vars[g.pose_var.back()].col).topLeftCorner<3, 3>();
+}
+
+Eigen::MatrixXd IsamLike::tailMarginalFromFactor() const {
+  return recoverTrailingCovariance(graph_->R, graph_->R.tailStart());
+}
+
+void IsamLike::recoverCovariance() {
+  // The joint marginal of [newest pose; landmarks]: exactly R's tail after a batch step.
+  Graph& g = *graph_;
+  const int first = g.R.tailStart();
+  const Eigen::MatrixXd S = recoverTrailingCovariance(g.R, first);
+  if (!S.allFinite()) {
+    ++isam_counters_.covariance_failures;
+    return;
+  }
+  // State index of every tail column.
+  std::vector<int> index(S.rows(), -1);
+  const int newest = g.pose_var.back();
+  for (int c = 0; c < 3; ++c) index[g.vars[newest].col + c - first] = c;
+  for (int s = 0; s < state_.landmarkCount(); ++s) {
+    const int col = g.vars[g.landmark_var[s]].col - first;
+    for (int c = 0; c < 2; ++c) index[col + c] = SlamState::index(s) + c;
+  }
+  auto P = state_.cov();
+  for (int i = 0; i < S.rows(); ++i)
+    for (int j = 0; j < S.cols(); ++j)
+      if (index[i] >= 0 && index[j] >= 0) P(index[i], index[j]) = S(i, j);
+  state_.symmetrize();
 }
 
 }  // namespace ocslam::batch

@@ -1,25 +1,26 @@
 #pragma once
-// IsamLike: a causal incremental smoother, the iSAM column of the paper's Tables I, III and IV
-// (docs/estimators.md, "Incremental smoothing (isam-like)"). It keeps the whole factor graph of
-// the batch MAP problem (batch/factors.h: START prior, odometry, range-bearing or Cartesian
-// measurements, KNOWN priors: every pose and landmark a variable) and, like the paper's iSAM
-// run, reports the current-state estimate at every step, never a smoothed past:
-//   - every `resolve_every` steps (N = 100, the paper's iSAM setting) the whole problem is
-//     re-solved from the current estimate (Levenberg-Marquardt, sparse Cholesky), and the joint
-//     marginal covariance of [newest pose; landmarks] (all past poses marginalised) is computed
-//     by ceres::Covariance;
-//   - between re-solves each new factor is absorbed incrementally: the new pose is predicted by
-//     the motion model, its marginal (and cross terms) propagated (32)-(33); each measurement is
-//     one Gauss-Newton step on the newest pose and the landmarks against that marginal prior,
-//     i.e. the update (21)-(24) with H at the current estimate; a new landmark is initialised by
-//     (42) and the augmentation (49)-(51). The graph's values follow, so the next re-solve starts
-//     from the current estimate.
+// IsamLike: a causal incremental smoother in the way of iSAM (Kaess, Ranganathan, Dellaert,
+// T-RO 2008), the iSAM column of the paper's Tables I, III and IV (docs/estimators.md,
+// "Incremental smoothing (isam-like)"; how it differs from iSAM 1.6: docs/results/isam-like.md).
+// It keeps the whole factor graph of the batch MAP problem (batch/factors.h: START prior,
+// odometry, range-bearing or Cartesian measurements, KNOWN priors: every pose and landmark a
+// variable) as a square-root information factor R (batch/sparse_sqrt_information.h), and, like
+// the paper's iSAM run, reports the current-state estimate at every step, never a smoothed past:
+//   - every step adds its odometry and measurement rows, whitened Jacobians at the current
+//     estimate, and eliminates them into R by Givens rotations; a new variable enters at the end
+//     of the ordering; the newest pose and the landmarks come from back substitution;
+//   - a batch step every `batch_every` steps (N = 100, as iSAM), or earlier when the tail of R
+//     has grown past `fill_factor` times its size after the last batch step: every factor is
+//     relinearised at the current estimate, the columns reordered (CCOLAMD: poses first by
+//     fill, then the landmarks, the newest pose last) and R refactorised; Gauss-Newton iterates
+//     to convergence (Ceres' Levenberg-Marquardt with the lateral-sigma continuation only if
+//     Gauss-Newton fails), so the estimate after a batch step is the batch MAP of the prefix;
+//   - the joint marginal of [newest pose; landmarks] is recovered from R at each batch step by
+//     the recursion of Kaess & Dellaert (batch/covariance_recovery.h); between batch steps it is
+//     updated by the same rows that enter R (the rank-2 forms of (21)-(24), (32)-(33), (49)-(51)
+//     with the factors' own whitened Jacobians), which equals the marginal of the current R.
 // The state (SlamState) is therefore [newest pose; landmarks] with its full joint marginal
-// covariance, exact after each re-solve. Ceres runs single-threaded here, so Monte-Carlo
-// threads can run several smoothers at once. Two runs of the same input agree only to about
-// 1e-15 (seen from the fifth re-solve on; the cause, probably inside the sparse QR behind
-// ceres::Covariance, is not found): the smoother is not covered by the byte-identical
-// determinism promise of docs/reliability.md.
+// covariance. Ceres (only for a failed Gauss-Newton) runs single-threaded.
 
 #include <memory>
 #include <vector>
@@ -29,25 +30,41 @@
 namespace ocslam::batch {
 
 struct IsamLikeOptions {
-  int resolve_every = 100;  ///< N: full re-solve period in steps (paper's iSAM: 100)
-  int full_iterations = 50;
+  int batch_every = 100;  ///< N: batch step period in steps (iSAM: 100)
+  /// Batch step also when the tail of R (batch/sparse_sqrt_information.h) has more than
+  /// fill_factor times the non-zeros it had after the last batch step (<= 0: never).
+  double fill_factor = 0.0;
+  int gauss_newton_iterations = 20;  ///< per batch step, before falling back to Ceres
+  /// Gauss-Newton has converged when no step component exceeds step_tolerance (m, rad), or
+  /// when after a step below stall_step the cost no longer falls (its rounding floor).
+  double step_tolerance = 1e-10;
+  double stall_step = 1e-6;
+  int full_iterations = 50;  ///< Ceres fallback: iterations per continuation stage
   /// Stiff sigma of the direction a rank-2 odometry covariance cannot move (batch/map_problem.h).
   double lateral_sigma = 1e-6;
-  /// Continuation of each re-solve: from lateral_sigma_start down by lateral_sigma_step per stage.
+  /// Ceres fallback's continuation: from lateral_sigma_start down by lateral_sigma_step.
   double lateral_sigma_start = 1e-2;
   double lateral_sigma_step = 100.0;
   double tiny_start_sigma = 1e-4;  ///< below it pose 0 is held at START (batch MAP's kAuto)
 };
 
-/// Work counters of the smoother (beyond EstimatorCounters).
+/// Work counters of the smoother (beyond EstimatorCounters). CPU times are thread CPU time; the
+/// incremental updates' time is the replay's estimator time minus these (docs/performance.md).
 struct IsamLikeCounters {
-  int full_solves = 0;
-  int unconverged_solves = 0;         ///< re-solves whose last stage stopped without CONVERGENCE
-  int covariance_failures = 0;        ///< re-solves after which ceres::Covariance failed
-  int skipped_solves = 0;             ///< re-solves skipped: the estimate was not finite
-  double full_solve_cpu_s = 0;        ///< thread CPU time of the full re-solves
-  double covariance_cpu_s = 0;        ///< thread CPU time of ceres::Covariance
-  std::vector<int> full_solve_steps;  ///< the step (pose index) of every full re-solve
+  int batch_steps = 0;
+  int fill_batch_steps = 0;  ///< of which triggered by fill, not by the period
+  int gauss_newton_iterations = 0;
+  int ceres_fallbacks = 0;      ///< batch steps whose Gauss-Newton failed: solved by Ceres
+  int unconverged_solves = 0;   ///< batch steps that did not converge even so
+  int covariance_failures = 0;  ///< batch steps whose recovered marginal was not finite
+  int skipped_solves = 0;       ///< batch steps skipped: the estimate was not finite
+  long long givens_rows = 0;    ///< rows eliminated into R incrementally
+  long long back_substitutions = 0;
+  int max_tail = 0;                 ///< largest tail of R (columns)
+  long long max_nonzeros = 0;       ///< largest non-zero count of R
+  double batch_cpu_s = 0;           ///< batch steps: relinearise, reorder, factorise, iterate
+  double covariance_cpu_s = 0;      ///< covariance recovery at the batch steps
+  std::vector<int> batch_steps_at;  ///< the step (pose index) of every batch step
 };
 
 class IsamLike final : public estimators::Estimator {
@@ -62,18 +79,26 @@ class IsamLike final : public estimators::Estimator {
 
   const IsamLikeOptions& isamOptions() const { return isam_; }
   const IsamLikeCounters& isamCounters() const { return isam_counters_; }
+  /// The newest pose's 3 x 3 marginal recovered from R (from its columns on, which only the
+  /// landmarks initialised since follow; batch/covariance_recovery.h). Equals state().robotCov() to
+  /// rounding at every step.
+  Eigen::Matrix3d newestPoseMarginalFromFactor() const;
+  /// The joint marginal of R's whole tail (its columns in R's order), from R.
+  Eigen::MatrixXd tailMarginalFromFactor() const;
 
  private:
-  struct Graph;  // the Ceres problem and the factor bookkeeping (isam_like.cpp)
-  void copyStateToGraph();
-  void fullSolve();
-  void copyNewestPoseToState();
+  struct Graph;  // the factors, the variables and R (isam_like.cpp)
+  void addRows(int factor);
+  void solveTail();
+  void batchStep();
+  bool gaussNewton();
+  void recoverCovariance();
 
   IsamLikeOptions isam_;
   IsamLikeCounters isam_counters_;
   std::unique_ptr<Graph> graph_;
-  bool stopped_ = false;        ///< the estimate stopped being finite: Ceres is no longer called
-  Eigen::MatrixXd PHt_buffer_;  ///< the incremental update's reused n x 2 workspace: P H^T
+  bool stopped_ = false;        ///< the estimate stopped being finite: nothing is solved
+  Eigen::MatrixXd PHt_buffer_;  ///< the covariance update's reused n x 2 workspace: P H^T
 };
 
 }  // namespace ocslam::batch

@@ -1,0 +1,148 @@
+#include "ocslam/batch/sparse_sqrt_information.h"
+
+#include <Eigen/SPQRSupport>
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+namespace ocslam::batch {
+
+void SqrtInformation::clear() {
+  n_ = 0;
+  tail_start_ = 0;
+  head_.resize(0, 0);
+  d_.resize(0);
+  tail_nnz_at_factorization_ = 0;
+}
+
+void SqrtInformation::reserveTail(int t) {
+  if (T_.rows() >= t) return;
+  const int cap = std::max<int>(t, std::max<int>(16, 2 * static_cast<int>(T_.rows())));
+  RowMajorMatrix grown = RowMajorMatrix::Zero(cap, cap);
+  const int used = tailSize();
+  grown.topLeftCorner(used, used) = T_.topLeftCorner(used, used);
+  T_.swap(grown);
+}
+
+bool SqrtInformation::factorize(const Eigen::SparseMatrix<double>& J, const Eigen::VectorXd& b,
+                                int tail_start) {
+  if (tail_start < 0 || tail_start > J.cols() || b.size() != J.rows())
+    throw std::invalid_argument("SqrtInformation::factorize: inconsistent sizes");
+  // Sparse QR of J itself (SuiteSparseQR, the caller's column order kept, no column dropped):
+  // a Cholesky of J^T J would square the condition number, which the stiff lateral sigma of the
+  // odometry factors (1e-6 m) makes ~1e20.
+  Eigen::SPQR<Eigen::SparseMatrix<double>> qr;
+  qr.setSPQROrdering(SPQR_ORDERING_NATURAL);
+  qr.setPivotThreshold(-1.0);
+  qr.compute(J);
+  if (qr.info() != Eigen::Success || qr.rank() < J.cols() || J.rows() < J.cols()) {
+    clear();
+    return false;
+  }
+  n_ = static_cast<int>(J.cols());
+  tail_start_ = tail_start;
+  const Eigen::VectorXd qtb = qr.matrixQ().transpose() * b;
+  d_ = qtb.head(n_);  // d = Q^T b
+  const Eigen::SparseMatrix<double, Eigen::RowMajor> R = qr.matrixR().topLeftCorner(n_, n_);
+  head_ = R.topRows(tail_start_);
+  const int t = n_ - tail_start_;
+  if (T_.rows() < t) T_.resize(std::max(16, 2 * t), std::max(16, 2 * t));
+  T_.topLeftCorner(t, t).setZero();
+  tail_nnz_at_factorization_ = 0;
+  for (int i = tail_start_; i < n_; ++i)
+    for (Eigen::SparseMatrix<double, Eigen::RowMajor>::InnerIterator it(R, i); it; ++it) {
+      T_(i - tail_start_, it.col() - tail_start_) = it.value();
+      ++tail_nnz_at_factorization_;
+    }
+  return d_.allFinite();
+}
+
+int SqrtInformation::addColumns(int count) {
+  const int first = n_;
+  reserveTail(tailSize() + count);
+  const int t = tailSize();
+  T_.block(0, t, t + count, count).setZero();
+  T_.block(t, 0, count, t + count).setZero();
+  n_ += count;
+  d_.conservativeResize(n_);
+  d_.tail(count).setZero();
+  return first;
+}
+
+void SqrtInformation::addRow(const int* cols, const double* values, int count, double rhs) {
+  const int t = tailSize();
+  if (row_.size() < t) row_.resize(std::max<Eigen::Index>(t, 2 * row_.size()));
+  double* w = row_.data();
+  std::fill(w, w + t, 0.0);
+  int first = t;
+  for (int k = 0; k < count; ++k) {
+    const int c = cols[k] - tail_start_;
+    if (c < 0 || c >= t) throw std::logic_error("SqrtInformation::addRow: column not in the tail");
+    w[c] += values[k];
+    first = std::min(first, c);
+  }
+  double beta = rhs;
+  double* d = d_.data() + tail_start_;
+  for (int k = first; k < t; ++k) {
+    const double b = w[k];
+    if (b == 0.0) continue;
+    double* r = T_.data() + static_cast<Eigen::Index>(k) * T_.cols();
+    const double a = r[k];
+    if (a == 0.0) {
+      // Empty diagonal (a new variable): the rest of the row becomes row k of R.
+      std::copy(w + k, w + t, r + k);
+      d[k] = beta;
+      return;
+    }
+    // Givens rotation zeroing w[k] against R(k, k): [c s; -s c] on (row k, new row).
+    const double h = std::hypot(a, b);
+    const double c = a / h, s = b / h;
+    for (int j = k; j < t; ++j) {
+      const double rj = r[j], wj = w[j];
+      r[j] = c * rj + s * wj;
+      w[j] = c * wj - s * rj;
+    }
+    const double dk = d[k];
+    d[k] = c * dk + s * beta;
+    beta = c * beta - s * dk;
+  }
+  // What is left (beta) is the row's residual after elimination: it does not enter the solve.
+}
+
+void SqrtInformation::solveTail(Eigen::VectorXd* delta) const { solveLast(tailSize(), delta); }
+
+void SqrtInformation::solveLast(int count, Eigen::VectorXd* delta) const {
+  if (delta->size() != n_) delta->conservativeResize(n_);
+  const int t = tailSize();
+  if (count > t) throw std::logic_error("SqrtInformation::solveLast: more than the tail");
+  double* x = delta->data() + tail_start_;
+  const double* d = d_.data() + tail_start_;
+  for (int i = t - 1; i >= t - count; --i) {
+    const double* r = T_.data() + static_cast<Eigen::Index>(i) * T_.cols();
+    double s = d[i];
+    for (int j = i + 1; j < t; ++j) s -= r[j] * x[j];
+    x[i] = s / r[i];
+  }
+}
+
+void SqrtInformation::solveAll(Eigen::VectorXd* delta) const {
+  solveTail(delta);
+  double* x = delta->data();
+  for (int i = tail_start_ - 1; i >= 0; --i) {
+    double s = d_(i), diag = 0.0;
+    for (Eigen::SparseMatrix<double, Eigen::RowMajor>::InnerIterator it(head_, i); it; ++it) {
+      if (it.col() == i)
+        diag = it.value();
+      else
+        s -= it.value() * x[it.col()];
+    }
+    x[i] = s / diag;
+  }
+}
+
+long long SqrtInformation::nonZeros() const {
+  const long long t = tailSize();
+  return static_cast<long long>(head_.nonZeros()) + t * (t + 1) / 2;
+}
+
+}  // namespace ocslam::batch

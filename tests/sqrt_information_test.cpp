@@ -1,0 +1,114 @@
+// SqrtInformation (Givens updates of a square-root information factor) and the recursive
+// covariance recovery against dense reference computations on random sparse problems.
+
+#include <gtest/gtest.h>
+
+#include <Eigen/Dense>
+#include <random>
+#include <vector>
+
+#include "ocslam/batch/covariance_recovery.h"
+#include "ocslam/batch/sparse_sqrt_information.h"
+
+namespace ocslam {
+namespace {
+
+struct Row {
+  std::vector<int> cols;
+  std::vector<double> vals;
+  double rhs = 0.0;
+};
+
+// A random row over `width` consecutive columns ending at most at `n`.
+Row randomRow(std::mt19937& rng, int lo, int n, int nonzeros) {
+  std::uniform_int_distribution<int> col(lo, n - 1);
+  std::normal_distribution<double> v(0.0, 1.0);
+  Row r;
+  for (int k = 0; k < nonzeros; ++k) {
+    r.cols.push_back(col(rng));
+    r.vals.push_back(v(rng));
+  }
+  r.rhs = v(rng);
+  return r;
+}
+
+Eigen::MatrixXd dense(const std::vector<Row>& rows, int n, Eigen::VectorXd* b) {
+  Eigen::MatrixXd A = Eigen::MatrixXd::Zero(static_cast<int>(rows.size()), n);
+  b->resize(static_cast<int>(rows.size()));
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    for (std::size_t k = 0; k < rows[i].cols.size(); ++k)
+      A(static_cast<int>(i), rows[i].cols[k]) += rows[i].vals[k];
+    (*b)(static_cast<int>(i)) = rows[i].rhs;
+  }
+  return A;
+}
+
+TEST(SqrtInformation, FactorizeThenGivensRowsGiveTheLeastSquaresSolution) {
+  std::mt19937 rng(11);
+  const int n0 = 30, tail_start = 18, extra = 6;
+  std::vector<Row> rows;
+  for (int i = 0; i < n0; ++i) {  // a diagonal for full rank, then random coupling
+    rows.push_back({{i}, {2.0 + i % 3}, 0.1 * i});
+    rows.push_back(randomRow(rng, 0, n0, 3));
+  }
+  Eigen::VectorXd b;
+  const Eigen::MatrixXd A0 = dense(rows, n0, &b);
+  batch::SqrtInformation R;
+  ASSERT_TRUE(R.factorize(A0.sparseView(), b, tail_start));
+  EXPECT_EQ(R.tailStart(), tail_start);
+  // New variables at the end, then rows on the tail only (as the smoother adds them).
+  R.addColumns(extra);
+  const int n = n0 + extra;
+  for (int i = 0; i < extra; ++i) rows.push_back({{n0 + i}, {1.5}, 0.2});
+  for (int i = 0; i < 25; ++i) rows.push_back(randomRow(rng, tail_start, n, 3));
+  for (std::size_t i = 2 * n0; i < rows.size(); ++i)
+    R.addRow(rows[i].cols.data(), rows[i].vals.data(), static_cast<int>(rows[i].cols.size()),
+             rows[i].rhs);
+  const Eigen::MatrixXd A = dense(rows, n, &b);
+  const Eigen::VectorXd x_ref = (A.transpose() * A).ldlt().solve(A.transpose() * b);
+  Eigen::VectorXd x = Eigen::VectorXd::Zero(n);
+  R.solveTail(&x);
+  EXPECT_LT((x.tail(n - tail_start) - x_ref.tail(n - tail_start)).cwiseAbs().maxCoeff(), 1e-10);
+  R.solveAll(&x);
+  EXPECT_LT((x - x_ref).cwiseAbs().maxCoeff(), 1e-10);
+  // The marginal of the tail from the recursion against the dense inverse.
+  const Eigen::MatrixXd Sigma = (A.transpose() * A).inverse();
+  const Eigen::MatrixXd S = batch::recoverTrailingCovariance(R, tail_start);
+  EXPECT_LT((S - Sigma.bottomRightCorner(n - tail_start, n - tail_start)).norm(),
+            1e-10 * Sigma.norm());
+  const Eigen::MatrixXd last = batch::recoverTrailingCovariance(R, n - 3);
+  EXPECT_LT((last - Sigma.bottomRightCorner(3, 3)).norm(), 1e-10 * Sigma.norm());
+}
+
+TEST(SqrtInformation, GivensOnAnEmptyFactorIsAQrOfTheRows) {
+  std::mt19937 rng(5);
+  const int n = 12;
+  batch::SqrtInformation R;
+  R.addColumns(n);
+  std::vector<Row> rows;
+  for (int i = 0; i < n; ++i) rows.push_back({{i}, {1.0 + 0.1 * i}, 1.0});
+  for (int i = 0; i < 40; ++i) rows.push_back(randomRow(rng, 0, n, 4));
+  for (const Row& r : rows)
+    R.addRow(r.cols.data(), r.vals.data(), static_cast<int>(r.cols.size()), r.rhs);
+  Eigen::VectorXd b;
+  const Eigen::MatrixXd A = dense(rows, n, &b);
+  const Eigen::MatrixXd T = R.tailBlock();
+  const Eigen::MatrixXd RtR = T.transpose() * T;  // R^T R = A^T A
+  EXPECT_LT((RtR - A.transpose() * A).norm(), 1e-10 * (A.transpose() * A).norm());
+  EXPECT_EQ(R.nonZeros(), n * (n + 1) / 2);
+  Eigen::VectorXd x;
+  R.solveAll(&x);
+  EXPECT_LT((x - A.colPivHouseholderQr().solve(b)).cwiseAbs().maxCoeff(), 1e-10);
+}
+
+TEST(SqrtInformation, RowsOutsideTheTailAreRefused) {
+  batch::SqrtInformation R;
+  Eigen::MatrixXd A = Eigen::MatrixXd::Identity(4, 4);
+  ASSERT_TRUE(R.factorize(A.sparseView(), Eigen::VectorXd::Ones(4), 2));
+  const int col = 1;
+  const double val = 1.0;
+  EXPECT_THROW(R.addRow(&col, &val, 1, 0.0), std::logic_error);
+}
+
+}  // namespace
+}  // namespace ocslam
