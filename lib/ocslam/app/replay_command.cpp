@@ -44,6 +44,8 @@ int runReplay(ReplayCommand c) {
     spdlog::info("running {} ...", name);
     runs.push_back(replay::runAndScore(rec, name, c.estimator, ref));
     reports.push_back(runs.back().report);
+    for (const auto& [key, value] : runs.back().report.work_counters)
+      spdlog::debug("{}: {} = {}", name, key, value);
   }
   std::string title = "Replay of " + c.input.path;
   if (ref) title += " (scored against " + ref->kind + ")";

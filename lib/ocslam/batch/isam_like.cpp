@@ -184,6 +184,7 @@ IsamLike::IsamLike(EstimatorOptions options, IsamLikeOptions isam)
   if (isam_.gauss_newton_iterations < 1)
     throw std::invalid_argument("isam-like: gauss_newton_iterations < 1");
   if (!(isam_.step_tolerance > 0.0)) throw std::invalid_argument("isam-like: step_tolerance <= 0");
+  if (!(isam_.accuracy >= 0.0)) throw std::invalid_argument("isam-like: accuracy < 0");
   if (!(isam_.lateral_sigma > 0.0)) throw std::invalid_argument("isam-like: lateral_sigma <= 0");
   if (!(isam_.lateral_sigma_step > 1.0))
     throw std::invalid_argument("isam-like: lateral_sigma_step must be > 1");
@@ -571,11 +572,19 @@ bool IsamLike::gaussNewton() {
       break;
     }
     ++isam_counters_.gauss_newton_iterations;
-    if (stalled || g.delta.lpNorm<Eigen::Infinity>() <= isam_.step_tolerance) {
+    // Gauss-Newton contracts linearly near the optimum: with rho = |step| / |previous step|
+    // < 1, the estimate lin [+] delta lies about rho / (1 - rho) |step| from the optimum
+    // (docs/estimators.md, "Incremental smoothing (isam-like)"). Once that is below
+    // `accuracy` this linearisation is kept: no further QR just to confirm it.
+    const double step = g.delta.lpNorm<Eigen::Infinity>();
+    const double rho = step / last_step;
+    const bool accurate =
+        std::isfinite(last_step) && rho < 1.0 && rho / (1.0 - rho) * step <= isam_.accuracy;
+    if (stalled || accurate || step <= isam_.step_tolerance) {
       converged = true;  // R, d and lin are this linearisation's; estimate = lin [+] delta
       break;
     }
-    last_step = g.delta.lpNorm<Eigen::Infinity>();
+    last_step = step;
     if (it == isam_.gauss_newton_iterations) break;
     for (std::size_t v = 0; v < g.vars.size(); ++v) g.applyDelta(static_cast<int>(v));
   }
@@ -628,6 +637,22 @@ bool IsamLike::gaussNewton() {
   std::copy(g.storage.begin(), g.storage.end(), g.lin.begin());
   g.delta.setZero(ncols);  // Ceres' optimum is the linearisation point
   return summary.termination_type == ceres::CONVERGENCE;
+}
+
+std::vector<std::pair<std::string, double>> IsamLike::workCounters() const {
+  const IsamLikeCounters& c = isam_counters_;
+  return {{"batch_steps", c.batch_steps},
+          {"fill_batch_steps", c.fill_batch_steps},
+          {"gauss_newton_iterations", c.gauss_newton_iterations},
+          {"ceres_fallbacks", c.ceres_fallbacks},
+          {"unconverged_solves", c.unconverged_solves},
+          {"covariance_failures", c.covariance_failures},
+          {"givens_rows", static_cast<double>(c.givens_rows)},
+          {"back_substitutions", static_cast<double>(c.back_substitutions)},
+          {"max_tail", c.max_tail},
+          {"max_nonzeros", static_cast<double>(c.max_nonzeros)},
+          {"batch_cpu_s", c.batch_cpu_s},
+          {"covariance_cpu_s", c.covariance_cpu_s}};
 }
 
 Eigen::Matrix3d IsamLike::newestPoseMarginalFromFactor() const {

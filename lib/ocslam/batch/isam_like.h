@@ -39,6 +39,9 @@ struct IsamLikeOptions {
   /// when after a step below stall_step the cost no longer falls (its rounding floor).
   double step_tolerance = 1e-10;
   double stall_step = 1e-6;
+  /// ... or when the distance to the optimum estimated from the contraction of two successive
+  /// steps, rho / (1 - rho) |step| (m, rad), is at most `accuracy` (0: never by this rule).
+  double accuracy = 1e-7;
   int full_iterations = 50;  ///< Ceres fallback: iterations per continuation stage
   /// Stiff sigma of the direction a rank-2 odometry covariance cannot move (batch/map_problem.h).
   double lateral_sigma = 1e-6;
@@ -79,6 +82,8 @@ class IsamLike final : public estimators::Estimator {
 
   const IsamLikeOptions& isamOptions() const { return isam_; }
   const IsamLikeCounters& isamCounters() const { return isam_counters_; }
+  /// IsamLikeCounters as the replay reports them (JSON `counters`, -v).
+  std::vector<std::pair<std::string, double>> workCounters() const override;
   /// The newest pose's 3 x 3 marginal recovered from R (from its columns on, which only the
   /// landmarks initialised since follow; batch/covariance_recovery.h). Equals state().robotCov() to
   /// rounding at every step.

@@ -1,6 +1,6 @@
 #include "ocslam/batch/sparse_sqrt_information.h"
 
-#include <Eigen/SPQRSupport>
+#include <SuiteSparseQR.hpp>
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
@@ -28,33 +28,86 @@ bool SqrtInformation::factorize(const Eigen::SparseMatrix<double>& J, const Eige
                                 int tail_start) {
   if (tail_start < 0 || tail_start > J.cols() || b.size() != J.rows())
     throw std::invalid_argument("SqrtInformation::factorize: inconsistent sizes");
-  // Sparse QR of J itself (SuiteSparseQR, the caller's column order kept, no column dropped):
-  // a Cholesky of J^T J would square the condition number, which the stiff lateral sigma of the
-  // odometry factors (1e-6 m) makes ~1e20.
-  Eigen::SPQR<Eigen::SparseMatrix<double>> qr;
-  qr.setSPQROrdering(SPQR_ORDERING_NATURAL);
-  qr.setPivotThreshold(-1.0);
-  qr.compute(J);
-  if (qr.info() != Eigen::Success || qr.rank() < J.cols() || J.rows() < J.cols()) {
+  if (J.rows() < J.cols()) {
     clear();
     return false;
   }
-  n_ = static_cast<int>(J.cols());
-  tail_start_ = tail_start;
-  const Eigen::VectorXd qtb = qr.matrixQ().transpose() * b;
-  d_ = qtb.head(n_);  // d = Q^T b
-  const Eigen::SparseMatrix<double, Eigen::RowMajor> R = qr.matrixR().topLeftCorner(n_, n_);
-  head_ = R.topRows(tail_start_);
-  const int t = n_ - tail_start_;
-  if (T_.rows() < t) T_.resize(std::max(16, 2 * t), std::max(16, 2 * t));
-  T_.topLeftCorner(t, t).setZero();
-  tail_nnz_at_factorization_ = 0;
-  for (int i = tail_start_; i < n_; ++i)
-    for (Eigen::SparseMatrix<double, Eigen::RowMajor>::InnerIterator it(R, i); it; ++it) {
-      T_(i - tail_start_, it.col() - tail_start_) = it.value();
-      ++tail_nnz_at_factorization_;
-    }
-  return d_.allFinite();
+  // Sparse QR of J itself (SuiteSparseQR, the caller's column order kept, no column dropped):
+  // a Cholesky of J^T J would square the condition number, which the stiff lateral sigma of the
+  // odometry factors (1e-6 m) makes ~1e20. The [C, R] = qr(J, b) form applies Q^T to b while
+  // it factorises, so Q is never stored, and R comes back column-compressed.
+  using Long = SuiteSparse_long;
+  Eigen::SparseMatrix<double, Eigen::ColMajor, Long> A = J;
+  A.makeCompressed();
+  cholmod_sparse As{};
+  As.nrow = static_cast<std::size_t>(A.rows());
+  As.ncol = static_cast<std::size_t>(A.cols());
+  As.nzmax = static_cast<std::size_t>(A.nonZeros());
+  As.p = A.outerIndexPtr();
+  As.i = A.innerIndexPtr();
+  As.x = A.valuePtr();
+  As.stype = 0;
+  As.itype = CHOLMOD_LONG;
+  As.xtype = CHOLMOD_REAL;
+  As.dtype = CHOLMOD_DOUBLE;
+  As.sorted = 1;
+  As.packed = 1;
+  Eigen::VectorXd rhs = b;
+  cholmod_dense Bd{};
+  Bd.nrow = Bd.d = Bd.nzmax = static_cast<std::size_t>(rhs.size());
+  Bd.ncol = 1;
+  Bd.x = rhs.data();
+  Bd.xtype = CHOLMOD_REAL;
+  Bd.dtype = CHOLMOD_DOUBLE;
+  cholmod_common cc;
+  cholmod_l_start(&cc);
+  cholmod_dense* C = nullptr;
+  cholmod_sparse* Rs = nullptr;
+  Long* E = nullptr;
+  // tol = -1: no column is ever treated as zero (rank is checked below instead).
+  const Long rank = SuiteSparseQR<double>(SPQR_ORDERING_FIXED, -1.0, static_cast<Long>(A.cols()),
+                                          &As, &Bd, &C, &Rs, &E, &cc);
+  const int n = static_cast<int>(A.cols());
+  bool ok = C != nullptr && Rs != nullptr && E == nullptr && rank >= n;
+  if (ok) {
+    n_ = n;
+    tail_start_ = tail_start;
+    d_ = Eigen::Map<const Eigen::VectorXd>(static_cast<const double*>(C->x), n_);  // d = Q^T b
+    const Long* Rp = static_cast<const Long*>(Rs->p);
+    const Long* Ri = static_cast<const Long*>(Rs->i);
+    const double* Rx = static_cast<const double*>(Rs->x);
+    // Head rows (row-major, built in column order so every insertion is at a row's end) and
+    // the dense tail, straight from R's columns.
+    Eigen::VectorXi per_row = Eigen::VectorXi::Zero(tail_start_);
+    for (Long k = 0; k < Rp[n_]; ++k)
+      if (Ri[k] < tail_start_) ++per_row(static_cast<int>(Ri[k]));
+    head_.resize(tail_start_, n_);
+    head_.reserve(per_row);
+    const int t = n_ - tail_start_;
+    if (T_.rows() < t) T_.resize(std::max(16, 2 * t), std::max(16, 2 * t));
+    T_.topLeftCorner(t, t).setZero();
+    tail_nnz_at_factorization_ = 0;
+    int diagonals = 0;  // non-zero diagonal entries: all n of them for a full-rank R
+    for (int j = 0; j < n_; ++j)
+      for (Long k = Rp[j]; k < Rp[j + 1]; ++k) {
+        const int i = static_cast<int>(Ri[k]);
+        if (i == j && Rx[k] != 0.0) ++diagonals;
+        if (i < tail_start_) {
+          head_.insert(i, j) = Rx[k];
+        } else {
+          T_(i - tail_start_, j - tail_start_) = Rx[k];
+          ++tail_nnz_at_factorization_;
+        }
+      }
+    head_.makeCompressed();
+    ok = diagonals == n_ && d_.allFinite();
+  }
+  cholmod_l_free_dense(&C, &cc);
+  cholmod_l_free_sparse(&Rs, &cc);
+  if (E != nullptr) cholmod_l_free(static_cast<std::size_t>(n), sizeof(Long), E, &cc);
+  cholmod_l_finish(&cc);
+  if (!ok) clear();
+  return ok;
 }
 
 int SqrtInformation::addColumns(int count) {
@@ -73,14 +126,14 @@ void SqrtInformation::addRow(const int* cols, const double* values, int count, d
   const int t = tailSize();
   if (row_.size() < t) row_.resize(std::max<Eigen::Index>(t, 2 * row_.size()));
   double* w = row_.data();
-  std::fill(w, w + t, 0.0);
   int first = t;
   for (int k = 0; k < count; ++k) {
     const int c = cols[k] - tail_start_;
     if (c < 0 || c >= t) throw std::logic_error("SqrtInformation::addRow: column not in the tail");
-    w[c] += values[k];
     first = std::min(first, c);
   }
+  std::fill(w + first, w + t, 0.0);  // the row is zero before its first column
+  for (int k = 0; k < count; ++k) w[cols[k] - tail_start_] += values[k];
   double beta = rhs;
   double* d = d_.data() + tail_start_;
   for (int k = first; k < t; ++k) {

@@ -8,6 +8,7 @@
 #include <cstdint>
 #include <map>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "ocslam/core/recording.h"
@@ -88,6 +89,10 @@ class Estimator {
   /// Index of the current pose (0 at START, +1 per propagation).
   int step() const { return step_; }
   const EstimatorCounters& counters() const { return counters_; }
+  /// Work counters particular to one estimator, as (name, value) pairs in a fixed order (the
+  /// incremental smoother's batch steps, CPU split, ...): the replay copies them into its JSON
+  /// (`counters`) and prints them with -v. Empty for the filters.
+  virtual std::vector<std::pair<std::string, double>> workCounters() const { return {}; }
   const std::vector<JacobianRecord>& jacobianLog() const { return jacobian_log_; }
   const EstimatorOptions& options() const { return options_; }
 

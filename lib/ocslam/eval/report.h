@@ -3,6 +3,7 @@
 // CPU time last. The same figures as JSON: output/replay_files.h (schema in docs/outputs.md).
 
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "ocslam/core/pose2.h"
@@ -36,6 +37,8 @@ struct EstimatorReport {
   /// landmarks, dropped as ambiguous, and provisional candidates dropped as clutter.
   bool associated = false;
   long long associated_matched = 0, associated_ambiguous = 0, associated_clutter = 0;
+  /// The estimator's own work counters (estimators::Estimator::workCounters), in its order.
+  std::vector<std::pair<std::string, double>> work_counters;
 };
 
 /// The human table. `title` is printed above it.

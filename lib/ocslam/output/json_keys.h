@@ -35,6 +35,7 @@ inline constexpr const char* kFinalPose = "final_pose";
 inline constexpr const char* kOutliersRejected = "outliers_rejected";
 inline constexpr const char* kCholeskyJitters = "cholesky_jitters";
 inline constexpr const char* kAssociation = "association";
+inline constexpr const char* kWorkCounters = "counters";
 inline constexpr const char* kFailure = "failure";
 inline constexpr const char* kFailedRuns = "failed_runs";
 inline constexpr const char* kLandmarksMapped = "landmarks_mapped";

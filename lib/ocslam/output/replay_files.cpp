@@ -35,6 +35,11 @@ nlohmann::json estimatorJson(const eval::EstimatorReport& r) {
     j[keys::kAssociation] = {{"matched", r.associated_matched},
                              {"ambiguous_dropped", r.associated_ambiguous},
                              {"clutter_dropped", r.associated_clutter}};
+  if (!r.work_counters.empty()) {
+    nlohmann::json c = nlohmann::json::object();
+    for (const auto& [key, value] : r.work_counters) c[key] = value;
+    j[keys::kWorkCounters] = c;
+  }
   j[keys::kFailure] = r.failure_step >= 0
                           ? nlohmann::json{{"step", r.failure_step}, {"reason", r.failure_reason}}
                           : nlohmann::json(nullptr);

@@ -77,6 +77,7 @@ EstimatorRun runAndScore(const core::Recording& recording, const std::string& na
   r.associated_matched = run.result.association.matched;
   r.associated_ambiguous = run.result.association.ambiguous_dropped;
   r.associated_clutter = run.result.association.clutter_dropped;
+  r.work_counters = est->workCounters();
   return run;
 }
 
