@@ -11,6 +11,7 @@
 
 #include "ocslam/batch/map_problem.h"
 #include "ocslam/eval/truth_metrics.h"
+#include "ocslam/output/replay_files.h"
 #include "ocslam/registry/estimator_registry.h"
 #include "ocslam/replay/evaluation.h"
 #include "ocslam/replay/map_initial_guess.h"
@@ -183,6 +184,51 @@ TEST(IsamLike, AfterEveryBatchStepTheEstimateIsTheBatchMap) {
     for (int slot = 0; slot < s.landmarkCount(); ++slot)
       EXPECT_LT((s.landmark(slot) - map.landmarks.at(s.idAt(slot))).norm(), tol) << "k = " << k;
   }
+}
+
+TEST(IsamLike, StoppingOnTheContractionEstimateKeepsTheBatchMapAndSavesIterations) {
+  // The accuracy rule (IsamLikeOptions::accuracy) stops Gauss-Newton once two successive steps
+  // put the estimate within 1e-7 of the optimum. Against iterating until the step itself is
+  // below step_tolerance (accuracy = 0), it must need fewer iterations over a recording with
+  // loop closures, and leave the newest pose and every landmark within 1e-6 of that solution
+  // after the last batch step.
+  core::Recording rec = circle(2, 21);
+  const int k = 200;
+  rec.steps.resize(k + 1);
+  rec.truth.resize(k + 1);
+  rec.steps.back().observations.clear();  // the state right after the batch step at k
+  batch::IsamLikeOptions fast, tight;
+  tight.accuracy = 0.0;
+  batch::IsamLike a({}, fast), b({}, tight);
+  replay::replay(rec, a);
+  replay::replay(rec, b);
+  ASSERT_EQ(a.isamCounters().batch_steps_at.back(), k);
+  EXPECT_EQ(a.isamCounters().unconverged_solves, 0);
+  EXPECT_EQ(b.isamCounters().unconverged_solves, 0);
+  EXPECT_LT(a.isamCounters().gauss_newton_iterations, b.isamCounters().gauss_newton_iterations);
+  EXPECT_LT((a.state().robot() - b.state().robot()).norm(), 1e-6);
+  ASSERT_EQ(a.state().landmarkCount(), b.state().landmarkCount());
+  for (int slot = 0; slot < a.state().landmarkCount(); ++slot)
+    EXPECT_LT((a.state().landmark(slot) - b.state().landmark(slot)).norm(), 1e-6) << slot;
+}
+
+TEST(IsamLike, WorkCountersReachTheReplayReportAndItsJson) {
+  const core::Recording rec = circle(1, 22);
+  const replay::EstimatorRun run = replay::runAndScore(rec, "isam-like", {});
+  ASSERT_EQ(run.failure_step, -1) << run.failure_reason;
+  batch::IsamLike est({});
+  replay::replay(rec, est);
+  const auto expected = est.workCounters();
+  ASSERT_FALSE(expected.empty());
+  EXPECT_EQ(run.report.work_counters.size(), expected.size());
+  const nlohmann::json j = output::estimatorJson(run.report);
+  ASSERT_TRUE(j.contains("counters"));
+  EXPECT_EQ(j["counters"]["batch_steps"].get<double>(), est.isamCounters().batch_steps);
+  EXPECT_GT(j["counters"]["givens_rows"].get<double>(), 0.0);
+  // The filters have none, and their JSON no such object.
+  const replay::EstimatorRun ekf = replay::runAndScore(rec, "std-ekf", {});
+  EXPECT_TRUE(ekf.report.work_counters.empty());
+  EXPECT_FALSE(output::estimatorJson(ekf.report).contains("counters"));
 }
 
 TEST(IsamLike, BetweenBatchStepsTheEstimateIsCloseToAFreshBatchSolve) {
