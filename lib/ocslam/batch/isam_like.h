@@ -13,8 +13,9 @@
 //     has grown past `fill_factor` times its size after the last batch step: every factor is
 //     relinearised at the current estimate, the columns reordered (CCOLAMD: poses first by
 //     fill, then the landmarks, the newest pose last) and R refactorised; Gauss-Newton iterates
-//     to convergence (Ceres' Levenberg-Marquardt with the lateral-sigma continuation only if
-//     Gauss-Newton fails), so the estimate after a batch step is the batch MAP of the prefix;
+//     until the contraction of its steps puts the estimate within `accuracy` of the optimum
+//     (Ceres' Levenberg-Marquardt with the lateral-sigma continuation only if Gauss-Newton
+//     fails), so the estimate after a batch step is the batch MAP of the prefix;
 //   - the joint marginal of [newest pose; landmarks] is recovered from R at each batch step by
 //     the recursion of Kaess & Dellaert (batch/covariance_recovery.h); between batch steps it is
 //     updated by the same rows that enter R (the rank-2 forms of (21)-(24), (32)-(33), (49)-(51)
