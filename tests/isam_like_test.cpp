@@ -11,6 +11,7 @@
 
 #include "ocslam/batch/map_problem.h"
 #include "ocslam/eval/truth_metrics.h"
+#include "ocslam/models/relative_pose_model.h"
 #include "ocslam/output/replay_files.h"
 #include "ocslam/registry/estimator_registry.h"
 #include "ocslam/replay/evaluation.h"
@@ -210,6 +211,40 @@ TEST(IsamLike, StoppingOnTheContractionEstimateKeepsTheBatchMapAndSavesIteration
   ASSERT_EQ(a.state().landmarkCount(), b.state().landmarkCount());
   for (int slot = 0; slot < a.state().landmarkCount(); ++slot)
     EXPECT_LT((a.state().landmark(slot) - b.state().landmark(slot)).norm(), 1e-6) << slot;
+}
+
+TEST(IsamLike, CholeskyOfTheNormalEquationsGivesTheQrFactorsEstimate) {
+  // With a full-rank odometry covariance (no stiff direction) the batch steps factorise J^T J
+  // by Cholesky (IsamFactorization::kAuto); the estimate and the marginals must be the QR
+  // path's. The circle's unicycle odometry, re-expressed as relative poses with a 3-D noise
+  // (the last step's control is never applied).
+  core::Recording rec = circle(1, 23);
+  const auto unicycle = rec.motion;
+  rec.motion = std::make_shared<models::RelativePoseModel>();
+  for (std::size_t i = 0; i + 1 < rec.steps.size(); ++i) {
+    core::Step& s = rec.steps[i];
+    const core::BodyIncrement inc = unicycle->increment(s.control, rec.steps[i + 1].t - s.t);
+    s.control = Eigen::Vector3d(inc.d(0), inc.d(1), inc.dphi);
+    s.Q = Eigen::Vector3d(0.02 * 0.02, 0.01 * 0.01, 0.005 * 0.005).asDiagonal();
+  }
+  rec.steps.back().control = Eigen::Vector3d::Zero();
+  rec.steps.back().Q = Eigen::Matrix3d::Identity();
+  const int k = 150;
+  rec.steps.resize(k + 1);
+  rec.truth.resize(k + 1);
+  batch::IsamLikeOptions qr;
+  qr.factorization = batch::IsamFactorization::kQr;
+  batch::IsamLike a({}), b({}, qr);
+  replay::replay(rec, a);
+  replay::replay(rec, b);
+  EXPECT_EQ(a.isamCounters().cholesky_factorizations, a.isamCounters().gauss_newton_iterations);
+  EXPECT_GT(a.isamCounters().cholesky_factorizations, 0);
+  EXPECT_EQ(b.isamCounters().cholesky_factorizations, 0);
+  EXPECT_LT((a.state().robot() - b.state().robot()).norm(), 1e-6);
+  ASSERT_EQ(a.state().landmarkCount(), b.state().landmarkCount());
+  for (int slot = 0; slot < a.state().landmarkCount(); ++slot)
+    EXPECT_LT((a.state().landmark(slot) - b.state().landmark(slot)).norm(), 1e-6) << slot;
+  EXPECT_LT((a.state().cov() - b.state().cov()).norm(), 1e-6 * b.state().cov().norm());
 }
 
 TEST(IsamLike, WorkCountersReachTheReplayReportAndItsJson) {

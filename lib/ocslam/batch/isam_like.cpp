@@ -562,9 +562,7 @@ bool IsamLike::gaussNewton() {
     const bool stalled = last_step <= isam_.stall_step && cost >= previous_cost * (1.0 - 1e-14);
     previous_cost = cost;
     J.setFromTriplets(triplets.begin(), triplets.end());
-    if (!g.R.factorize(J, b, tail_start)) {
-      break;
-    }
+    if (!factorize(J, b, tail_start)) break;
     std::copy(g.storage.begin(), g.storage.end(), g.lin.begin());
     g.delta.setZero(ncols);
     g.R.solveAll(&g.delta);
@@ -629,7 +627,7 @@ bool IsamLike::gaussNewton() {
     row += f.rows;
   }
   J.setFromTriplets(triplets.begin(), triplets.end());
-  if (!finite || !g.R.factorize(J, b, tail_start)) {
+  if (!finite || !factorize(J, b, tail_start)) {
     stopped_ = true;
     state_.setRobot(core::Pose2::Constant(std::numeric_limits<double>::quiet_NaN()));
     return false;
@@ -644,6 +642,7 @@ std::vector<std::pair<std::string, double>> IsamLike::workCounters() const {
   return {{"batch_steps", c.batch_steps},
           {"fill_batch_steps", c.fill_batch_steps},
           {"gauss_newton_iterations", c.gauss_newton_iterations},
+          {"cholesky_factorizations", c.cholesky_factorizations},
           {"ceres_fallbacks", c.ceres_fallbacks},
           {"unconverged_solves", c.unconverged_solves},
           {"covariance_failures", c.covariance_failures},
@@ -653,6 +652,17 @@ std::vector<std::pair<std::string, double>> IsamLike::workCounters() const {
           {"max_nonzeros", static_cast<double>(c.max_nonzeros)},
           {"batch_cpu_s", c.batch_cpu_s},
           {"covariance_cpu_s", c.covariance_cpu_s}};
+}
+
+bool IsamLike::factorize(const Eigen::SparseMatrix<double>& J, const Eigen::VectorXd& b,
+                         int tail_start) {
+  // The stiff lateral sigma (1e-6 m) makes J^T J's condition number ~1e20: QR of J then. With
+  // no stiff direction J^T J is well conditioned and its Cholesky much cheaper.
+  if (isam_.factorization == IsamFactorization::kAuto && !graph_->any_degenerate) {
+    ++isam_counters_.cholesky_factorizations;
+    return graph_->R.factorizeNormal(J, b, tail_start);
+  }
+  return graph_->R.factorize(J, b, tail_start);
 }
 
 Eigen::Matrix3d IsamLike::newestPoseMarginalFromFactor() const {

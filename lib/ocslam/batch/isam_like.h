@@ -23,6 +23,7 @@
 // The state (SlamState) is therefore [newest pose; landmarks] with its full joint marginal
 // covariance. Ceres (only for a failed Gauss-Newton) runs single-threaded.
 
+#include <Eigen/SparseCore>
 #include <memory>
 #include <vector>
 
@@ -30,11 +31,18 @@
 
 namespace ocslam::batch {
 
+/// How a batch step factorises the relinearised J (batch/sparse_sqrt_information.h).
+enum class IsamFactorization {
+  kAuto,  ///< Cholesky of J^T J when no odometry factor has a stiff direction, else QR of J
+  kQr,    ///< always the QR of J
+};
+
 struct IsamLikeOptions {
   int batch_every = 100;  ///< N: batch step period in steps (iSAM: 100)
   /// Batch step also when the tail of R (batch/sparse_sqrt_information.h) has more than
   /// fill_factor times the non-zeros it had after the last batch step (<= 0: never).
   double fill_factor = 0.0;
+  IsamFactorization factorization = IsamFactorization::kAuto;
   int gauss_newton_iterations = 20;  ///< per batch step, before falling back to Ceres
   /// Gauss-Newton has converged when no step component exceeds step_tolerance (m, rad), or
   /// when after a step below stall_step the cost no longer falls (its rounding floor).
@@ -58,11 +66,12 @@ struct IsamLikeCounters {
   int batch_steps = 0;
   int fill_batch_steps = 0;  ///< of which triggered by fill, not by the period
   int gauss_newton_iterations = 0;
-  int ceres_fallbacks = 0;      ///< batch steps whose Gauss-Newton failed: solved by Ceres
-  int unconverged_solves = 0;   ///< batch steps that did not converge even so
-  int covariance_failures = 0;  ///< batch steps whose recovered marginal was not finite
-  int skipped_solves = 0;       ///< batch steps skipped: the estimate was not finite
-  long long givens_rows = 0;    ///< rows eliminated into R incrementally
+  int cholesky_factorizations = 0;  ///< batch-step factorisations by Cholesky of J^T J (not QR)
+  int ceres_fallbacks = 0;          ///< batch steps whose Gauss-Newton failed: solved by Ceres
+  int unconverged_solves = 0;       ///< batch steps that did not converge even so
+  int covariance_failures = 0;      ///< batch steps whose recovered marginal was not finite
+  int skipped_solves = 0;           ///< batch steps skipped: the estimate was not finite
+  long long givens_rows = 0;        ///< rows eliminated into R incrementally
   long long back_substitutions = 0;
   int max_tail = 0;                 ///< largest tail of R (columns)
   long long max_nonzeros = 0;       ///< largest non-zero count of R
@@ -98,6 +107,8 @@ class IsamLike final : public estimators::Estimator {
   void solveTail();
   void batchStep();
   bool gaussNewton();
+  /// Factorises the relinearised J into R by the configured method (IsamFactorization).
+  bool factorize(const Eigen::SparseMatrix<double>& J, const Eigen::VectorXd& b, int tail_start);
   void recoverCovariance();
 
   IsamLikeOptions isam_;

@@ -1,5 +1,7 @@
 #include "ocslam/batch/sparse_sqrt_information.h"
 
+#include <cholmod.h>
+
 #include <SuiteSparseQR.hpp>
 #include <algorithm>
 #include <cmath>
@@ -70,8 +72,7 @@ bool SqrtInformation::factorize(const Eigen::SparseMatrix<double>& J, const Eige
   const int n = static_cast<int>(A.cols());
   bool ok = C != nullptr && Rs != nullptr && E == nullptr && rank >= n;
   if (ok) {
-    n_ = n;
-    tail_start_ = tail_start;
+    startFactor(n, tail_start);
     d_ = Eigen::Map<const Eigen::VectorXd>(static_cast<const double*>(C->x), n_);  // d = Q^T b
     const Long* Rp = static_cast<const Long*>(Rs->p);
     const Long* Ri = static_cast<const Long*>(Rs->i);
@@ -83,10 +84,6 @@ bool SqrtInformation::factorize(const Eigen::SparseMatrix<double>& J, const Eige
       if (Ri[k] < tail_start_) ++per_row(static_cast<int>(Ri[k]));
     head_.resize(tail_start_, n_);
     head_.reserve(per_row);
-    const int t = n_ - tail_start_;
-    if (T_.rows() < t) T_.resize(std::max(16, 2 * t), std::max(16, 2 * t));
-    T_.topLeftCorner(t, t).setZero();
-    tail_nnz_at_factorization_ = 0;
     int diagonals = 0;  // non-zero diagonal entries: all n of them for a full-rank R
     for (int j = 0; j < n_; ++j)
       for (Long k = Rp[j]; k < Rp[j + 1]; ++k) {
@@ -105,6 +102,89 @@ bool SqrtInformation::factorize(const Eigen::SparseMatrix<double>& J, const Eige
   cholmod_l_free_dense(&C, &cc);
   cholmod_l_free_sparse(&Rs, &cc);
   if (E != nullptr) cholmod_l_free(static_cast<std::size_t>(n), sizeof(Long), E, &cc);
+  cholmod_l_finish(&cc);
+  if (!ok) clear();
+  return ok;
+}
+
+void SqrtInformation::startFactor(int n, int tail_start) {
+  n_ = n;
+  tail_start_ = tail_start;
+  const int t = n_ - tail_start_;
+  if (T_.rows() < t) T_.resize(std::max(16, 2 * t), std::max(16, 2 * t));
+  T_.topLeftCorner(t, t).setZero();
+  tail_nnz_at_factorization_ = 0;
+}
+
+bool SqrtInformation::factorizeNormal(const Eigen::SparseMatrix<double>& J,
+                                      const Eigen::VectorXd& b, int tail_start) {
+  if (tail_start < 0 || tail_start > J.cols() || b.size() != J.rows())
+    throw std::invalid_argument("SqrtInformation::factorizeNormal: inconsistent sizes");
+  using Long = SuiteSparse_long;
+  const int n = static_cast<int>(J.cols());
+  const Eigen::SparseMatrix<double> JtJ = J.transpose() * J;
+  Eigen::SparseMatrix<double, Eigen::ColMajor, Long> A = JtJ.triangularView<Eigen::Upper>();
+  A.makeCompressed();
+  Eigen::VectorXd y = J.transpose() * b;
+  cholmod_sparse As{};
+  As.nrow = As.ncol = static_cast<std::size_t>(n);
+  As.nzmax = static_cast<std::size_t>(A.nonZeros());
+  As.p = A.outerIndexPtr();
+  As.i = A.innerIndexPtr();
+  As.x = A.valuePtr();
+  As.stype = 1;  // the upper triangle holds the symmetric matrix
+  As.itype = CHOLMOD_LONG;
+  As.xtype = CHOLMOD_REAL;
+  As.dtype = CHOLMOD_DOUBLE;
+  As.sorted = 1;
+  As.packed = 1;
+  cholmod_common cc;
+  cholmod_l_start(&cc);
+  cc.nmethods = 1;  // the caller's order, and no postordering of the elimination tree
+  cc.method[0].ordering = CHOLMOD_NATURAL;
+  cc.postorder = 0;
+  // Simplicial: R's supernodes here are small (the pose chain, a landmark tail of a few
+  // hundred columns), where a BLAS call per supernode costs more than the arithmetic.
+  cc.supernodal = CHOLMOD_SIMPLICIAL;
+  cc.final_ll = 1;
+  cholmod_factor* L = cholmod_l_analyze(&As, &cc);
+  bool ok = L != nullptr && cholmod_l_factorize(&As, L, &cc) && cc.status == CHOLMOD_OK &&
+            L->minor == static_cast<std::size_t>(n) &&
+            cholmod_l_change_factor(CHOLMOD_REAL, 1, 0, 1, 1, L, &cc);
+  if (ok) {
+    const Long* perm = static_cast<const Long*>(L->Perm);
+    for (int j = 0; ok && perm != nullptr && j < n; ++j) ok = perm[j] == j;
+  }
+  if (ok) {
+    // Column j of L (diagonal first, as CHOLMOD stores it) is row j of R = L^T.
+    const Long* Lp = static_cast<const Long*>(L->p);
+    const Long* Li = static_cast<const Long*>(L->i);
+    const double* Lx = static_cast<const double*>(L->x);
+    startFactor(n, tail_start);
+    Eigen::VectorXi per_row(tail_start_);
+    for (int j = 0; j < tail_start_; ++j) per_row(j) = static_cast<int>(Lp[j + 1] - Lp[j]);
+    head_.resize(tail_start_, n_);
+    head_.reserve(per_row);
+    for (int j = 0; ok && j < n_; ++j) {
+      ok = Lp[j + 1] > Lp[j] && Li[Lp[j]] == j && Lx[Lp[j]] > 0.0;
+      if (!ok) break;
+      y(j) /= Lx[Lp[j]];  // d = L^-1 J^T b, column by column
+      for (Long k = Lp[j] + 1; k < Lp[j + 1]; ++k) y(Li[k]) -= Lx[k] * y(j);
+      for (Long k = Lp[j]; k < Lp[j + 1]; ++k) {
+        const int i = static_cast<int>(Li[k]);
+        if (j < tail_start_) {
+          head_.insert(j, i) = Lx[k];
+        } else {
+          T_(j - tail_start_, i - tail_start_) = Lx[k];
+          ++tail_nnz_at_factorization_;
+        }
+      }
+    }
+    head_.makeCompressed();
+    d_ = y;
+    ok = ok && d_.allFinite();
+  }
+  cholmod_l_free_factor(&L, &cc);
   cholmod_l_finish(&cc);
   if (!ok) clear();
   return ok;

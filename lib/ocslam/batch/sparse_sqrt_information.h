@@ -25,6 +25,12 @@ class SqrtInformation {
   /// d = Q^T b. Columns >= tail_start form the dense tail. Returns false if J has not full
   /// column rank (R is then left empty).
   bool factorize(const Eigen::SparseMatrix<double>& J, const Eigen::VectorXd& b, int tail_start);
+  /// The same R and d from the normal equations: the Cholesky factor L L^T = J^T J (CHOLMOD,
+  /// simplicial, the caller's order kept), R = L^T, d = L^-1 J^T b. Squares J's condition
+  /// number, so only for a well-conditioned J (no stiff direction). Returns false if J^T J is
+  /// not positive definite (R is then left empty).
+  bool factorizeNormal(const Eigen::SparseMatrix<double>& J, const Eigen::VectorXd& b,
+                       int tail_start);
 
   /// Empties the factor and makes every later column part of the tail (tail_start = 0).
   void clear();
@@ -60,6 +66,8 @@ class SqrtInformation {
 
  private:
   void reserveTail(int t);
+  /// Empties head and tail for an n-column factor with the given tail start.
+  void startFactor(int n, int tail_start);
   using RowMajorMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
   int n_ = 0;
   int tail_start_ = 0;
