@@ -1,5 +1,6 @@
-// SqrtInformation (Givens updates of a square-root information factor) and the recursive
-// covariance recovery against dense reference computations on random sparse problems.
+// SqrtInformation (QR or Cholesky factorisation, Givens updates of a square-root information
+// factor) and the recursive covariance recovery against dense reference computations on
+// random sparse problems.
 
 #include <gtest/gtest.h>
 
@@ -43,7 +44,9 @@ Eigen::MatrixXd dense(const std::vector<Row>& rows, int n, Eigen::VectorXd* b) {
   return A;
 }
 
-TEST(SqrtInformation, FactorizeThenGivensRowsGiveTheLeastSquaresSolution) {
+// Factorises a random problem (by QR of J, or by Cholesky of J^T J if `normal`), adds variables
+// and rows by Givens rotations, and checks the solution and the tail's marginal.
+void factorizeThenGivensRows(bool normal) {
   std::mt19937 rng(11);
   const int n0 = 30, tail_start = 18, extra = 6;
   std::vector<Row> rows;
@@ -54,7 +57,8 @@ TEST(SqrtInformation, FactorizeThenGivensRowsGiveTheLeastSquaresSolution) {
   Eigen::VectorXd b;
   const Eigen::MatrixXd A0 = dense(rows, n0, &b);
   batch::SqrtInformation R;
-  ASSERT_TRUE(R.factorize(A0.sparseView(), b, tail_start));
+  ASSERT_TRUE(normal ? R.factorizeNormal(A0.sparseView(), b, tail_start)
+                     : R.factorize(A0.sparseView(), b, tail_start));
   EXPECT_EQ(R.tailStart(), tail_start);
   // New variables at the end, then rows on the tail only (as the smoother adds them).
   R.addColumns(extra);
@@ -78,6 +82,24 @@ TEST(SqrtInformation, FactorizeThenGivensRowsGiveTheLeastSquaresSolution) {
             1e-10 * Sigma.norm());
   const Eigen::MatrixXd last = batch::recoverTrailingCovariance(R, n - 3);
   EXPECT_LT((last - Sigma.bottomRightCorner(3, 3)).norm(), 1e-10 * Sigma.norm());
+}
+
+TEST(SqrtInformation, FactorizeThenGivensRowsGiveTheLeastSquaresSolution) {
+  factorizeThenGivensRows(false);
+}
+
+TEST(SqrtInformation, CholeskyOfTheNormalEquationsThenGivensRowsGiveTheSameSolution) {
+  factorizeThenGivensRows(true);
+}
+
+TEST(SqrtInformation, RankDeficientJacobiansAreRefusedByBothFactorisations) {
+  Eigen::MatrixXd A = Eigen::MatrixXd::Identity(5, 4);
+  A.col(3) = A.col(1) + A.col(2);  // column 3 depends on 1 and 2
+  batch::SqrtInformation R;
+  EXPECT_FALSE(R.factorize(A.sparseView(), Eigen::VectorXd::Ones(5), 2));
+  EXPECT_EQ(R.size(), 0);
+  EXPECT_FALSE(R.factorizeNormal(A.sparseView(), Eigen::VectorXd::Ones(5), 2));
+  EXPECT_EQ(R.size(), 0);
 }
 
 TEST(SqrtInformation, GivensOnAnEmptyFactorIsAQrOfTheRows) {
