@@ -77,26 +77,23 @@ bool SqrtInformation::factorize(const Eigen::SparseMatrix<double>& J, const Eige
     const Long* Rp = static_cast<const Long*>(Rs->p);
     const Long* Ri = static_cast<const Long*>(Rs->i);
     const double* Rx = static_cast<const double*>(Rs->x);
-    // Head rows (row-major, built in column order so every insertion is at a row's end) and
-    // the dense tail, straight from R's columns.
-    Eigen::VectorXi per_row = Eigen::VectorXi::Zero(tail_start_);
-    for (Long k = 0; k < Rp[n_]; ++k)
-      if (Ri[k] < tail_start_) ++per_row(static_cast<int>(Ri[k]));
-    head_.resize(tail_start_, n_);
-    head_.reserve(per_row);
+    // Head rows (row-major, from triplets: linear in the non-zeros) and the dense tail,
+    // straight from R's columns.
+    head_entries_.clear();
     int diagonals = 0;  // non-zero diagonal entries: all n of them for a full-rank R
     for (int j = 0; j < n_; ++j)
       for (Long k = Rp[j]; k < Rp[j + 1]; ++k) {
         const int i = static_cast<int>(Ri[k]);
         if (i == j && Rx[k] != 0.0) ++diagonals;
         if (i < tail_start_) {
-          head_.insert(i, j) = Rx[k];
+          head_entries_.emplace_back(i, j, Rx[k]);
         } else {
           T_(i - tail_start_, j - tail_start_) = Rx[k];
           ++tail_nnz_at_factorization_;
         }
       }
-    head_.makeCompressed();
+    head_.resize(tail_start_, n_);
+    head_.setFromTriplets(head_entries_.begin(), head_entries_.end());
     ok = diagonals == n_ && d_.allFinite();
   }
   cholmod_l_free_dense(&C, &cc);
@@ -161,10 +158,7 @@ bool SqrtInformation::factorizeNormal(const Eigen::SparseMatrix<double>& J,
     const Long* Li = static_cast<const Long*>(L->i);
     const double* Lx = static_cast<const double*>(L->x);
     startFactor(n, tail_start);
-    Eigen::VectorXi per_row(tail_start_);
-    for (int j = 0; j < tail_start_; ++j) per_row(j) = static_cast<int>(Lp[j + 1] - Lp[j]);
-    head_.resize(tail_start_, n_);
-    head_.reserve(per_row);
+    head_entries_.clear();
     for (int j = 0; ok && j < n_; ++j) {
       ok = Lp[j + 1] > Lp[j] && Li[Lp[j]] == j && Lx[Lp[j]] > 0.0;
       if (!ok) break;
@@ -173,14 +167,15 @@ bool SqrtInformation::factorizeNormal(const Eigen::SparseMatrix<double>& J,
       for (Long k = Lp[j]; k < Lp[j + 1]; ++k) {
         const int i = static_cast<int>(Li[k]);
         if (j < tail_start_) {
-          head_.insert(j, i) = Lx[k];
+          head_entries_.emplace_back(j, i, Lx[k]);
         } else {
           T_(j - tail_start_, i - tail_start_) = Lx[k];
           ++tail_nnz_at_factorization_;
         }
       }
     }
-    head_.makeCompressed();
+    head_.resize(tail_start_, n_);
+    head_.setFromTriplets(head_entries_.begin(), head_entries_.end());
     d_ = y;
     ok = ok && d_.allFinite();
   }

@@ -75,6 +75,7 @@ class SqrtInformation {
   RowMajorMatrix T_;                                   ///< tail triangle (capacity >= tail size)
   Eigen::VectorXd d_;                                  ///< right-hand side, all n entries
   Eigen::VectorXd row_;                                ///< addRow's dense workspace
+  std::vector<Eigen::Triplet<double>> head_entries_;   ///< the factorisations' head workspace
   long long tail_nnz_at_factorization_ = 0;
 };
 
