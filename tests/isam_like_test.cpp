@@ -11,6 +11,8 @@
 
 #include "ocslam/batch/map_problem.h"
 #include "ocslam/eval/truth_metrics.h"
+#include "ocslam/models/relative_pose_model.h"
+#include "ocslam/output/replay_files.h"
 #include "ocslam/registry/estimator_registry.h"
 #include "ocslam/replay/evaluation.h"
 #include "ocslam/replay/map_initial_guess.h"
@@ -32,7 +34,7 @@ TEST(IsamLike, ZeroNoiseRecordingGivesTheTruth) {
   sc.noise = false;
   const core::Recording rec = sim::simulate(sc, 3);
   batch::IsamLikeOptions io;
-  io.resolve_every = 50;
+  io.batch_every = 50;
   batch::IsamLike est({}, io);
   double worst = 0;
   replay::replay(rec, est, [&](int k, const estimators::SlamState& s) {
@@ -43,7 +45,7 @@ TEST(IsamLike, ZeroNoiseRecordingGivesTheTruth) {
   for (int slot = 0; slot < est.state().landmarkCount(); ++slot)
     EXPECT_LT((est.state().landmark(slot) - rec.truth_landmarks.at(est.state().idAt(slot))).norm(),
               1e-6);
-  EXPECT_EQ(est.isamCounters().full_solves, static_cast<int>(rec.steps.size() - 1) / 50);
+  EXPECT_EQ(est.isamCounters().batch_steps, static_cast<int>(rec.steps.size() - 1) / 50);
 }
 
 TEST(IsamLike, EstimateAtStepKIgnoresLaterData) {
@@ -71,10 +73,15 @@ TEST(IsamLike, EstimateAtStepKIgnoresLaterData) {
     ASSERT_EQ(a.first.size(), static_cast<std::size_t>(k + 1));
     ASSERT_EQ(b.first.size(), a.first.size());
     ASSERT_EQ(c.first.size(), a.first.size());
+    // Equal to rounding (nothing later was used): the cut and the spliced recordings run
+    // bit-identically; the full one differs from them in the last bits from the batch step at
+    // 100 on (seen up to 5e-10 m: the sparse QR's result depends on its buffers' alignment,
+    // which the recording's length changes through the variables' storage).
     int differing = 0;
-    for (int i = 0; i <= k; ++i)  // bit-identical: nothing later was used
-      differing += a.first[i] != b.first[i] || a.first[i] != c.first[i] ||
-                   a.second[i] != b.second[i] || a.second[i] != c.second[i];
+    for (int i = 0; i <= k; ++i)
+      differing += (a.first[i] - b.first[i]).norm() > 1e-8 || a.first[i] != c.first[i] ||
+                   (a.second[i] - b.second[i]).norm() > 1e-8 * a.second[i].norm() ||
+                   a.second[i] != c.second[i];
     EXPECT_EQ(differing, 0) << "k = " << k;
   }
 }
@@ -85,13 +92,13 @@ TEST(IsamLike, ResolvesEveryNSteps) {
   rec.truth.resize(150);
   for (int n : {1, 37, 100}) {  // 149 re-solves, 4, 1
     batch::IsamLikeOptions io;
-    io.resolve_every = n;
+    io.batch_every = n;
     batch::IsamLike est({}, io);
     const replay::ReplayResult r = replay::replay(rec, est);
     const int last = static_cast<int>(rec.steps.size()) - 1;
     std::vector<int> expected;
     for (int k = n; k <= last; k += n) expected.push_back(k);
-    EXPECT_EQ(est.isamCounters().full_solve_steps, expected) << "N = " << n;
+    EXPECT_EQ(est.isamCounters().batch_steps_at, expected) << "N = " << n;
     EXPECT_GT(r.counters.updates, 0);
     EXPECT_EQ(est.isamCounters().covariance_failures, 0);
     EXPECT_EQ(est.isamCounters().unconverged_solves, 0);
@@ -107,12 +114,12 @@ TEST(IsamLike, FullResolveEveryStepMatchesTheBatchSolutionOfThePrefix) {
   rec.truth.resize(120);
   rec.steps.back().observations.clear();
   batch::IsamLikeOptions io;
-  io.resolve_every = 1;
+  io.batch_every = 1;
   batch::IsamLike est({}, io);
   replay::replay(rec, est);
   // A second smoother with a different period ends with a full re-solve at the same step
   // (119 = 7 * 17): the two must agree on the newest pose (same optimum of the same problem).
-  io.resolve_every = 17;
+  io.batch_every = 17;
   batch::IsamLike other({}, io);
   replay::replay(rec, other);
   EXPECT_LT((est.state().robot() - other.state().robot()).norm(), 1e-5);
@@ -130,7 +137,7 @@ TEST(IsamLike, AfterAResolveTheEstimateAndMarginalsAreTheBatchMapOnes) {
   rec.steps.back().observations.clear();
   batch::IsamLike est({});
   replay::replay(rec, est);
-  ASSERT_EQ(est.isamCounters().full_solve_steps, std::vector<int>{100});
+  ASSERT_EQ(est.isamCounters().batch_steps_at, std::vector<int>{100});
   batch::MapOptions mo;
   mo.init = batch::Initialization::kDeadReckoning;
   mo.compute_covariance = true;
@@ -147,6 +154,162 @@ TEST(IsamLike, AfterAResolveTheEstimateAndMarginalsAreTheBatchMapOnes) {
     const Eigen::Matrix2d C = map.landmark_covariances.at(id);
     EXPECT_LT((Eigen::Matrix2d(s.landmarkCov(slot)) - C).norm(), 1e-4 * C.norm()) << id;
   }
+}
+
+TEST(IsamLike, AfterEveryBatchStepTheEstimateIsTheBatchMap) {
+  // Batch steps at 25, 50, 75, 100: at each, the newest pose and every landmark must be the
+  // batch MAP of the same prefix (ocslam-map's Ceres solve from dead reckoning), to 1e-6.
+  const core::Recording full = circle(1, 9);
+  batch::IsamLikeOptions io;
+  io.batch_every = 25;
+  for (int k : {25, 50, 75, 100}) {
+    core::Recording rec = full;
+    rec.steps.resize(k + 1);
+    rec.truth.resize(k + 1);
+    rec.steps.back().observations.clear();  // the batch step runs before step k's observations
+    batch::IsamLike est({}, io);
+    replay::replay(rec, est);
+    ASSERT_EQ(est.isamCounters().batch_steps_at.back(), k);
+    EXPECT_EQ(est.isamCounters().ceres_fallbacks, 0);
+    batch::MapOptions mo;
+    mo.init = batch::Initialization::kDeadReckoning;
+    // Ceres' own stopping rules tightened: at its defaults (1e-12) LM stops ~1e-5 m short.
+    mo.function_tolerance = mo.gradient_tolerance = mo.parameter_tolerance = 1e-16;
+    const batch::MapResult map = replay::solveMapFromGuesses(rec, mo);
+    ASSERT_TRUE(map.summary.usable);
+    const estimators::SlamState& s = est.state();
+    // 1e-6 at the first three; at k = 100 the two solvers' rounding floors (the stiff lateral
+    // sigma) leave up to 3e-6 m between them (measured 2.9e-6): 5e-6 there.
+    const double tol = k < 100 ? 1e-6 : 5e-6;
+    EXPECT_LT((s.robot() - map.poses.back().x).norm(), tol) << "k = " << k;
+    for (int slot = 0; slot < s.landmarkCount(); ++slot)
+      EXPECT_LT((s.landmark(slot) - map.landmarks.at(s.idAt(slot))).norm(), tol) << "k = " << k;
+  }
+}
+
+TEST(IsamLike, StoppingOnTheContractionEstimateKeepsTheBatchMapAndSavesIterations) {
+  // The accuracy rule (IsamLikeOptions::accuracy) stops Gauss-Newton once two successive steps
+  // put the estimate within 1e-7 of the optimum. Against iterating until the step itself is
+  // below step_tolerance (accuracy = 0), it must need fewer iterations over a recording with
+  // loop closures, and leave the newest pose and every landmark within 1e-6 of that solution
+  // after the last batch step.
+  core::Recording rec = circle(2, 21);
+  const int k = 200;
+  rec.steps.resize(k + 1);
+  rec.truth.resize(k + 1);
+  rec.steps.back().observations.clear();  // the state right after the batch step at k
+  batch::IsamLikeOptions fast, tight;
+  tight.accuracy = 0.0;
+  batch::IsamLike a({}, fast), b({}, tight);
+  replay::replay(rec, a);
+  replay::replay(rec, b);
+  ASSERT_EQ(a.isamCounters().batch_steps_at.back(), k);
+  EXPECT_EQ(a.isamCounters().unconverged_solves, 0);
+  EXPECT_EQ(b.isamCounters().unconverged_solves, 0);
+  EXPECT_LT(a.isamCounters().gauss_newton_iterations, b.isamCounters().gauss_newton_iterations);
+  EXPECT_LT((a.state().robot() - b.state().robot()).norm(), 1e-6);
+  ASSERT_EQ(a.state().landmarkCount(), b.state().landmarkCount());
+  for (int slot = 0; slot < a.state().landmarkCount(); ++slot)
+    EXPECT_LT((a.state().landmark(slot) - b.state().landmark(slot)).norm(), 1e-6) << slot;
+}
+
+TEST(IsamLike, CholeskyOfTheNormalEquationsGivesTheQrFactorsEstimate) {
+  // With a full-rank odometry covariance (no stiff direction) the batch steps factorise J^T J
+  // by Cholesky (IsamFactorization::kAuto); the estimate and the marginals must be the QR
+  // path's. The circle's unicycle odometry, re-expressed as relative poses with a 3-D noise
+  // (the last step's control is never applied).
+  core::Recording rec = circle(1, 23);
+  const auto unicycle = rec.motion;
+  rec.motion = std::make_shared<models::RelativePoseModel>();
+  for (std::size_t i = 0; i + 1 < rec.steps.size(); ++i) {
+    core::Step& s = rec.steps[i];
+    const core::BodyIncrement inc = unicycle->increment(s.control, rec.steps[i + 1].t - s.t);
+    s.control = Eigen::Vector3d(inc.d(0), inc.d(1), inc.dphi);
+    s.Q = Eigen::Vector3d(0.02 * 0.02, 0.01 * 0.01, 0.005 * 0.005).asDiagonal();
+  }
+  rec.steps.back().control = Eigen::Vector3d::Zero();
+  rec.steps.back().Q = Eigen::Matrix3d::Identity();
+  const int k = 150;
+  rec.steps.resize(k + 1);
+  rec.truth.resize(k + 1);
+  batch::IsamLikeOptions qr;
+  qr.factorization = batch::IsamFactorization::kQr;
+  batch::IsamLike a({}), b({}, qr);
+  replay::replay(rec, a);
+  replay::replay(rec, b);
+  EXPECT_EQ(a.isamCounters().cholesky_factorizations, a.isamCounters().gauss_newton_iterations);
+  EXPECT_GT(a.isamCounters().cholesky_factorizations, 0);
+  EXPECT_EQ(b.isamCounters().cholesky_factorizations, 0);
+  EXPECT_LT((a.state().robot() - b.state().robot()).norm(), 1e-6);
+  ASSERT_EQ(a.state().landmarkCount(), b.state().landmarkCount());
+  for (int slot = 0; slot < a.state().landmarkCount(); ++slot)
+    EXPECT_LT((a.state().landmark(slot) - b.state().landmark(slot)).norm(), 1e-6) << slot;
+  EXPECT_LT((a.state().cov() - b.state().cov()).norm(), 1e-6 * b.state().cov().norm());
+}
+
+TEST(IsamLike, WorkCountersReachTheReplayReportAndItsJson) {
+  const core::Recording rec = circle(1, 22);
+  const replay::EstimatorRun run = replay::runAndScore(rec, "isam-like", {});
+  ASSERT_EQ(run.failure_step, -1) << run.failure_reason;
+  batch::IsamLike est({});
+  replay::replay(rec, est);
+  const auto expected = est.workCounters();
+  ASSERT_FALSE(expected.empty());
+  EXPECT_EQ(run.report.work_counters.size(), expected.size());
+  const nlohmann::json j = output::estimatorJson(run.report);
+  ASSERT_TRUE(j.contains("counters"));
+  EXPECT_EQ(j["counters"]["batch_steps"].get<double>(), est.isamCounters().batch_steps);
+  EXPECT_GT(j["counters"]["givens_rows"].get<double>(), 0.0);
+  // The filters have none, and their JSON no such object.
+  const replay::EstimatorRun ekf = replay::runAndScore(rec, "std-ekf", {});
+  EXPECT_TRUE(ekf.report.work_counters.empty());
+  EXPECT_FALSE(output::estimatorJson(ekf.report).contains("counters"));
+}
+
+TEST(IsamLike, BetweenBatchStepsTheEstimateIsCloseToAFreshBatchSolve) {
+  // Documented tolerance (docs/estimators.md): between batch steps the old rows keep their
+  // linearisation point, so the estimate differs from a fresh batch solve of the same data by
+  // the linearisation error of up to N steps (k = 60, 85: no batch step yet; 140: 40 after
+  // one, with the loop closing in between). On this simulated circle (20 landmarks) measured at
+  // most 0.77 m in position, 0.059 rad in heading and 0.93 m per landmark at k = 140 (0.14 m,
+  // 0.012 rad, 0.16 m before the first batch step); with N = 1 the same cuts are within 5e-5 m.
+  // Bounds: 1 m, 0.1 rad, 1 m (docs/estimators.md).
+  const core::Recording full = circle(1, 12);
+  for (int k : {60, 85, 140}) {
+    core::Recording rec = full;
+    rec.steps.resize(k + 1);
+    rec.truth.resize(k + 1);
+    batch::IsamLike est({});
+    replay::replay(rec, est);
+    batch::MapOptions mo;
+    mo.init = batch::Initialization::kDeadReckoning;
+    const batch::MapResult map = replay::solveMapFromGuesses(rec, mo);
+    ASSERT_TRUE(map.summary.usable);
+    const estimators::SlamState& s = est.state();
+    EXPECT_LT((s.robot().head<2>() - map.poses.back().x.head<2>()).norm(), 1.0) << k;
+    EXPECT_LT(std::abs(core::wrapAngle(s.robot()(2) - map.poses.back().x(2))), 0.1) << k;
+    for (int slot = 0; slot < s.landmarkCount(); ++slot)
+      EXPECT_LT((s.landmark(slot) - map.landmarks.at(s.idAt(slot))).norm(), 1.0) << k;
+  }
+}
+
+TEST(IsamLike, StateCovarianceIsTheMarginalRecoveredFromR) {
+  // At every step the state's robot covariance (updated by the same rows that enter R) equals
+  // the newest pose's marginal recovered from R.
+  const core::Recording rec = circle(1, 13);
+  batch::IsamLikeOptions io;
+  io.batch_every = 40;
+  batch::IsamLike est({}, io);
+  double worst = 0.0;
+  int compared = 0;
+  replay::replay(rec, est, [&](int k, const estimators::SlamState& s) {
+    if (k == 0) return;
+    const Eigen::Matrix3d P = s.robotCov();
+    worst = std::max(worst, (est.newestPoseMarginalFromFactor() - P).norm() / P.norm());
+    ++compared;
+  });
+  EXPECT_GT(compared, 100);
+  EXPECT_LT(worst, 1e-8);
 }
 
 TEST(IsamLike, NeesIsFiniteAndCovarianceIsTheJointMarginal) {

@@ -3,6 +3,7 @@
 // CPU time last. The same figures as JSON: output/replay_files.h (schema in docs/outputs.md).
 
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "ocslam/core/pose2.h"
@@ -41,6 +42,8 @@ struct EstimatorReport {
   /// and the fitted motion from the estimate's frame to the reference's.
   std::string alignment = "none";
   Se2Transform alignment_transform;
+  /// The estimator's own work counters (estimators::Estimator::workCounters), in its order.
+  std::vector<std::pair<std::string, double>> work_counters;
 };
 
 /// The human table. `title` is printed above it.
