@@ -19,7 +19,7 @@ int main(int argc, char** argv) {
                  "Usage: ocslam-map -i FILE [--format F] [--out REF] [options]");
     cli.input(&c.input.path,
               "recording: a corner log, a Victoria Park graph file or an MRCLAM folder")
-        .format(&c.input.format, "corner-log | victoria-isam | mrclam")
+        .format(&c.input.format, "corner-log | victoria-isam | mrclam | g2o")
         .maxPoses(&c.input.max_poses)
         .out(&c.out_path, "write the reference to this file (default: summary only)")
         .alias("-o", "--out");

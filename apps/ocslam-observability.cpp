@@ -20,7 +20,7 @@ int main(int argc, char** argv) {
                  "Usage: ocslam-observability -i FILE [-f LIST] [--steps LIST | --every K]\n"
                  "                            [--out CSV] [--json FILE]");
     cli.input(&c.input.path, "recording (file or dataset folder)")
-        .format(&c.input.format, "corner-log | victoria-isam | mrclam")
+        .format(&c.input.format, "corner-log | victoria-isam | mrclam | g2o")
         .filters(&c.filters, c.filters,
                  "estimators (full-ukf and isam-like log no Jacobians and are skipped)")
         .maxPoses(&c.input.max_poses)

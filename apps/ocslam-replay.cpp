@@ -21,7 +21,7 @@ int main(int argc, char** argv) {
                  "                     [--gps FILE] [--json FILE] [-o DIR] [--tum DIR] "
                  "[--plot DIR]");
     cli.input(&c.input.path, "recording to replay (file or dataset folder)")
-        .format(&c.input.format, "corner-log | victoria-isam | victoria-raw | mrclam")
+        .format(&c.input.format, "corner-log | victoria-isam | victoria-raw | mrclam | g2o")
         .filters(&c.filters, "all",
                  "estimators, comma separated: ideal-ekf std-ekf fej-ekf oc-ekf std-ukf oc-ukf "
                  "full-ukf isam-like, or 'all' (every one the input supports except isam-like, "

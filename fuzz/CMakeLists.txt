@@ -1,5 +1,5 @@
 # libFuzzer targets, one per loader: fuzz_corner_log, fuzz_victoria_isam, fuzz_victoria_raw,
-# fuzz_mrclam, fuzz_reference, and the JSON readers of ocslam-table fuzz_results and
+# fuzz_mrclam, fuzz_reference, fuzz_g2o, and the JSON readers of ocslam-table fuzz_results and
 # fuzz_partial (docs/reliability.md). They need clang with libFuzzer
 # (Debian: clang-14 and libclang-rt-14-dev); tools/fuzz.sh FORMAT SECONDS configures build-fuzz
 # with them and runs one target. The sources the loaders use are compiled a second time here,
@@ -35,7 +35,7 @@ target_link_libraries(ocslam_fuzz_lib PUBLIC ocslam::ocslam Eigen3::Eigen Thread
 # format name (the corpus folder) : fuzz::Target enumerator
 set(OCSLAM_FUZZ_TARGETS corner-log:kCornerLog victoria-isam:kVictoriaIsam
     victoria-raw:kVictoriaRaw mrclam:kMrclam reference:kReference results:kResults
-    partial:kPartial)
+    partial:kPartial g2o:kG2o)
 foreach(pair ${OCSLAM_FUZZ_TARGETS})
   string(REPLACE ":" ";" pair ${pair})
   list(GET pair 0 format)

@@ -45,18 +45,19 @@ enum class Target {
   kMrclam,
   kReference,
   kResults,
-  kPartial
+  kPartial,
+  kG2o
 };
 
 inline constexpr Target kTargets[] = {
     Target::kCornerLog, Target::kVictoriaIsam, Target::kVictoriaRaw, Target::kMrclam,
-    Target::kReference, Target::kResults,      Target::kPartial};
+    Target::kReference, Target::kResults,      Target::kPartial,     Target::kG2o};
 
 /// True for the JSON readers of ocslam-table (fuzz/json_fuzz.h).
 inline bool isJsonTarget(Target t) { return t == Target::kResults || t == Target::kPartial; }
 
 /// The corpus folder name: corner-log, victoria-isam, victoria-raw, mrclam, reference, results,
-/// partial.
+/// partial, g2o.
 inline const char* targetName(Target t) {
   switch (t) {
     case Target::kCornerLog:
@@ -73,6 +74,8 @@ inline const char* targetName(Target t) {
       return "results";
     case Target::kPartial:
       return "partial";
+    case Target::kG2o:
+      return "g2o";
   }
   return "?";
 }
@@ -112,6 +115,7 @@ inline void writeBytes(const std::string& path, std::string_view bytes) {
 }
 
 /// The folder the inputs are written to: <dir>/input.clog, <dir>/input.txt, <dir>/input.ref,
+/// <dir>/input.g2o,
 /// and the folders <dir>/raw/ and <dir>/mrclam/, which hold the valid files except the one the
 /// current input replaces.
 class Workspace {
@@ -298,6 +302,17 @@ inline std::string runInput(Target target, Workspace& ws, const std::uint8_t* da
       if (bad.empty()) bad = detail::loadFile(path, io::DatasetFormat::kVictoriaIsam, in, options);
       options.victoria_graph.max_poses = 2;
       if (bad.empty()) bad = detail::loadFile(path, io::DatasetFormat::kVictoriaIsam, in, options);
+      break;
+    }
+    case Target::kG2o: {
+      const std::string path = ws.dir() + "/input.g2o";
+      writeBytes(path, in);
+      try {
+        io::detectDatasetFormat(path);
+      } catch (const core::InputError& e) {
+        bad = checkInputError(e, path, in);
+      }
+      if (bad.empty()) bad = detail::loadFile(path, io::DatasetFormat::kG2o, in);
       break;
     }
     case Target::kVictoriaRaw:

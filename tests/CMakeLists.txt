@@ -33,6 +33,7 @@ set(OCSLAM_DATASET_TESTS
   "VictoriaParkRawLoader.GoldenCountsOnTheShippedFiles"
   "VictoriaParkRawLoader.FrameAveragedControlsReproduceTheSampledDeadReckoning"
   "MapVictoriaPark.*"
+  "G2oRoundTrip.*"
   "OptimizedPaths/EveryConstantSizeEstimator.EveryStepMatchesTheDenseTextbookStepOnVictoriaPark/*"
   "OptimizedPaths.StdEkfMatchesADenseTextbookEkfOnVictoriaPark")
 # app: runs the executables of apps/ (and the plot scripts).
@@ -44,6 +45,7 @@ set(OCSLAM_APP_TESTS
   "ObservabilityApp.*"
   "OcslamMapApp.*"
   "SimulatorApp.*"
+  "ConvertApp.*"
   "BearingOnlyMonteCarlo.AppRunsTheTable2Scenario"
   "BearingOnlyMonteCarlo.AppRunsTheTable2LowNoiseScenarioWithPredictedSigmas"
   "Formats/Corpus.EveryMalformedCaseExitsTwoNamingFileLineAndWhatWasExpected/*"
@@ -63,6 +65,7 @@ set(OCSLAM_APP_TESTS
 # app and dataset: runs an executable on a real dataset.
 set(OCSLAM_APP_DATASET_TESTS
   "RealDatasetReplay.*"
+  "ConvertAppDataset.*"
   "Determinism.ReplayOfARealDatasetExcerptIsRepeatable")
 
 function(ocslam_discover_tier tier label filter)

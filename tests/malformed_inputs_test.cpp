@@ -425,9 +425,10 @@ TEST(FormatDetection, UndetectableInputsNameThePathAndWhatWasExpected) {
   const struct {
     std::string input, prefix, expect;
   } cases[] = {
-      {dir / "empty.txt", dir / "empty.txt:1: ", "expected 'FORMAT corner-log 1', ODOMETRY or"},
-      {dir / "csv.txt",
-       dir / "csv.txt:2: ", "(expected FORMAT corner-log 1, ODOMETRY or LANDMARK)"},
+      {dir / "empty.txt",
+       dir / "empty.txt:1: ", "expected 'FORMAT corner-log 1', ODOMETRY, LANDMARK or"},
+      {dir / "csv.txt", dir / "csv.txt:2: ",
+       "(expected FORMAT corner-log 1, ODOMETRY, LANDMARK or a g2o VERTEX_/EDGE_ record)"},
       {dir / "folder", dir / "folder: ", "expected Barcodes.dat for MRCLAM or vp_laser_trees.txt"},
       {dir / "missing.clog", dir / "missing.clog: ", "cannot open the file for reading"},
   };

@@ -12,7 +12,7 @@ if ! command -v "${CXX_FUZZ:-clang++-14}" >/dev/null 2>&1 && ! command -v clang+
   exit 0
 fi
 status=0
-for format in corner-log victoria-isam victoria-raw mrclam reference results partial; do
+for format in corner-log victoria-isam victoria-raw mrclam reference g2o results partial; do
   if "$root/tools/fuzz.sh" "$format" "$seconds" >"${TMPDIR:-/tmp}/fuzz-smoke-$format.log" 2>&1; then
     echo "fuzz-smoke: $format: $(grep -o 'Done [0-9]* runs' "${TMPDIR:-/tmp}/fuzz-smoke-$format.log" || echo ok)"
   else

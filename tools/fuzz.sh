@@ -3,7 +3,7 @@
 #
 # Builds the libFuzzer target of one loader (clang, AddressSanitizer + UndefinedBehaviorSanitizer,
 # in build-fuzz/) and fuzzes it for SECONDS. FORMAT: corner-log, victoria-isam, victoria-raw,
-# mrclam, reference, or the JSON readers of ocslam-table: results and partial. Seeds are cut at run time from the first lines of the real files
+# mrclam, reference, g2o, or the JSON readers of ocslam-table: results and partial. Seeds are cut at run time from the first lines of the real files
 # ($OCSLAM_DATASETS, default ../shared/datasets; data/indoor.clog) and taken from the committed
 # corpus tests/corpus/FORMAT; nothing is written into the sources. The growing working corpus and
 # any finding (crash-*, leak-*, timeout-*, oom-*) stay in build-fuzz/fuzz-work/FORMAT/.
@@ -23,7 +23,7 @@ format=$1
 seconds=$2
 shift 2
 case "$format" in
-  corner-log | victoria-isam | victoria-raw | mrclam | reference | results | partial) ;;
+  corner-log | victoria-isam | victoria-raw | mrclam | reference | g2o | results | partial) ;;
   *) echo "fuzz.sh: unknown FORMAT '$format'" >&2; usage ;;
 esac
 [[ "$seconds" =~ ^[0-9]+$ ]] || { echo "fuzz.sh: SECONDS must be a whole number" >&2; exit 2; }
@@ -101,6 +101,9 @@ case "$format" in
           "$root/data/indoor.clog"
       } >"$seeds/indoor-truth-$n"
     done
+    ;;
+  g2o)
+    # No g2o file ships with the datasets: the committed corpus tests/corpus/g2o is the seed.
     ;;
   results | partial)
     # A folder of the committed corpus is one multi-file case (several results, or the shards of

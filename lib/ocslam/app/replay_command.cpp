@@ -70,7 +70,8 @@ int runReplay(ReplayCommand c) {
   std::vector<std::string> args = {"replay",   "--csv",       c.out_dir,
                                    "--out",    c.plot_dir,    "--title",
                                    plot_title, "--reference", ref ? ref->kind : "none"};
-  if (fmt == io::DatasetFormat::kVictoriaIsam)  // its t is the step index (docs/formats.md)
+  // The graph formats have no times: t is the step index (docs/formats.md).
+  if (fmt == io::DatasetFormat::kVictoriaIsam || fmt == io::DatasetFormat::kG2o)
     args.insert(args.end(), {"--time-label", "pose index (the graph has no times)"});
   for (const auto& run : runs) args.push_back(run.report.name);
   return runPlotScript(toolsDir(), args);

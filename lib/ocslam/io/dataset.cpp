@@ -19,16 +19,19 @@ const char* datasetFormatName(DatasetFormat f) {
       return "victoria-raw";
     case DatasetFormat::kMrclam:
       return "mrclam";
+    case DatasetFormat::kG2o:
+      return "g2o";
   }
   return "?";
 }
 
 DatasetFormat datasetFormatFromName(const std::string& name) {
   for (DatasetFormat f : {DatasetFormat::kCornerLog, DatasetFormat::kVictoriaIsam,
-                          DatasetFormat::kVictoriaRaw, DatasetFormat::kMrclam})
+                          DatasetFormat::kVictoriaRaw, DatasetFormat::kMrclam, DatasetFormat::kG2o})
     if (name == datasetFormatName(f)) return f;
-  throw std::invalid_argument("unknown format '" + name +
-                              "' (expected corner-log, victoria-isam, victoria-raw or mrclam)");
+  throw std::invalid_argument(
+      "unknown format '" + name +
+      "' (expected corner-log, victoria-isam, victoria-raw, mrclam or g2o)");
 }
 
 DatasetFormat detectDatasetFormat(const std::string& path) {
@@ -46,13 +49,16 @@ DatasetFormat detectDatasetFormat(const std::string& path) {
   if (!reader.next())
     throw core::InputError(
         path, reader.lineNumber() + 1,
-        "no records (expected 'FORMAT corner-log 1', ODOMETRY or LANDMARK as the "
-        "first record; give --format for other inputs)");
+        "no records (expected 'FORMAT corner-log 1', ODOMETRY, LANDMARK or a g2o VERTEX_/EDGE_ "
+        "record as the first record; give --format for other inputs)");
   const std::string first(reader.token(0));
   if (first == "FORMAT") return DatasetFormat::kCornerLog;
   if (first == "ODOMETRY" || first == "LANDMARK") return DatasetFormat::kVictoriaIsam;
+  if (first.rfind("VERTEX_", 0) == 0 || first.rfind("EDGE_", 0) == 0 || first == "FIX")
+    return DatasetFormat::kG2o;
   reader.fail("cannot tell the format from the first record '" + first.substr(0, 40) +
-              "' (expected FORMAT corner-log 1, ODOMETRY or LANDMARK); give --format");
+              "' (expected FORMAT corner-log 1, ODOMETRY, LANDMARK or a g2o VERTEX_/EDGE_ "
+              "record); give --format");
 }
 
 Dataset loadDataset(const std::string& path, DatasetFormat format, const DatasetOptions& options) {
@@ -67,6 +73,9 @@ Dataset loadDataset(const std::string& path, DatasetFormat format, const Dataset
       break;
     case DatasetFormat::kMrclam:
       d.recording = loadMrclam(path, options.mrclam);
+      break;
+    case DatasetFormat::kG2o:
+      d.recording = loadG2o(path, options.g2o);
       break;
     case DatasetFormat::kVictoriaRaw: {
       const VictoriaRawData raw = loadVictoriaParkRaw(path, options.victoria_raw);

@@ -7,21 +7,23 @@
 
 #include "ocslam/core/position_fix.h"
 #include "ocslam/core/recording.h"
+#include "ocslam/io/g2o.h"
 #include "ocslam/io/mrclam.h"
 #include "ocslam/io/victoria_park_isam.h"
 #include "ocslam/io/victoria_park_raw.h"
 
 namespace ocslam::io {
 
-enum class DatasetFormat { kCornerLog, kVictoriaIsam, kVictoriaRaw, kMrclam };
+enum class DatasetFormat { kCornerLog, kVictoriaIsam, kVictoriaRaw, kMrclam, kG2o };
 
-/// "corner-log", "victoria-isam", "victoria-raw", "mrclam".
+/// "corner-log", "victoria-isam", "victoria-raw", "mrclam", "g2o".
 const char* datasetFormatName(DatasetFormat f);
 /// Parses a format name; throws core::InputError-free std::invalid_argument on unknown names.
 DatasetFormat datasetFormatFromName(const std::string& name);
 /// Detects the format of `path`: a folder holding Barcodes.dat is MRCLAM, one holding
 /// vp_laser_trees.txt is Victoria Park raw; a file whose first record is `FORMAT corner-log 1`
-/// is a corner log, one starting with ODOMETRY or LANDMARK is the Victoria Park graph.
+/// is a corner log, one starting with ODOMETRY or LANDMARK is the Victoria Park graph, one
+/// starting with a VERTEX_... or EDGE_... record (or FIX) is a g2o file.
 /// Throws core::InputError when it cannot tell.
 DatasetFormat detectDatasetFormat(const std::string& path);
 
@@ -29,6 +31,7 @@ struct DatasetOptions {
   VictoriaGraphOptions victoria_graph;
   VictoriaRawOptions victoria_raw;
   MrclamOptions mrclam;
+  G2oOptions g2o;
 };
 
 struct Dataset {
