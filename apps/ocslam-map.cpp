@@ -18,7 +18,7 @@ int main(int argc, char** argv) {
                  "correspondences,\nwritten as an ocslam-reference file (docs/map.md)\n\n"
                  "Usage: ocslam-map -i FILE [--format F] [--out REF] [options]");
     cli.input(&c.input.path,
-              "recording: a corner log, a Victoria Park graph file or an MRCLAM folder")
+              "recording: a corner log, a Victoria Park graph, a g2o file or an MRCLAM folder")
         .format(&c.input.format, "corner-log | victoria-isam | mrclam | g2o")
         .maxPoses(&c.input.max_poses)
         .out(&c.out_path, "write the reference to this file (default: summary only)")
