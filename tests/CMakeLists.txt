@@ -30,6 +30,7 @@ set(OCSLAM_DATASET_TESTS
   "MrclamLoader.GoldenCountsOnEveryRobot"
   "MrclamLoader.Mrclam7Robot1AgreesWithVicon"
   "MrclamLoader.MaxPosesTruncates"
+  "MrclamLoader.Mrclam7OdometryScaleLeaveOneOut"
   "VictoriaParkRawLoader.GoldenCountsOnTheShippedFiles"
   "VictoriaParkRawLoader.FrameAveragedControlsReproduceTheSampledDeadReckoning"
   "MapVictoriaPark.*"

@@ -484,6 +484,63 @@ void writeSmallMrclam(const TempDir& dir) {
                                                 "11.000 1.0 -1.0 -3.1\n");
 }
 
+// --known-landmarks and --odometry-scale (docs/datasets.md): surveyed positions become KNOWN
+// with the larger surveyed sigma (at least kMinKnownSigma), an unsurveyed subject is an input
+// error, a scale multiplies the commanded odometry, and the fit recovers a known scale from
+// another robot's Vicon without touching the robot's own.
+TEST(MrclamLoader, KnownLandmarksAndOdometryScale) {
+  TempDir dir;
+  writeSmallMrclam(dir);
+  io::MrclamOptions opt;
+  opt.known_subjects = {6, 7};
+  opt.v_scale = 2.0;
+  opt.w_scale = 0.5;
+  const core::Recording rec = io::loadMrclam(dir.path(), opt);
+  ASSERT_EQ(rec.known.size(), 2u);
+  EXPECT_EQ(rec.known.at(6).p, Eigen::Vector2d(1.0, 0.0));
+  EXPECT_DOUBLE_EQ(rec.known.at(6).sigma, 0.001);
+  EXPECT_DOUBLE_EQ(rec.known.at(7).sigma, io::kMinKnownSigma);  // surveyed as 0
+  EXPECT_NEAR(rec.steps[2].control(0), 0.4, 1e-15);             // 2 x 0.2
+  EXPECT_NEAR(rec.steps[2].control(1), 0.15, 1e-15);            // 0.5 x 0.3
+  opt.known_subjects = {8};
+  EXPECT_THROW(io::loadMrclam(dir.path(), opt), core::InputError);
+
+  // Robot 2 drives 0.9 m/s and turns 0.09 rad/s while commanding 1 and 0.1.
+  std::string odo = "# h\n", vicon = "# h\n";
+  for (int i = 0; i <= 30; ++i) odo += std::to_string(i) + " 1.0 0.1\n";
+  double x = 0, y = 0, th = 0;
+  for (int i = 0; i <= 3000; ++i) {
+    char line[128];
+    std::snprintf(line, sizeof line, "%.3f %.12f %.12f %.12f\n", i * 0.01, x, y,
+                  core::wrapAngle(th));
+    vicon += line;
+    x += 0.9 * 0.01 * std::cos(th + 0.5 * 0.0009);
+    y += 0.9 * 0.01 * std::sin(th + 0.5 * 0.0009);
+    th += 0.0009;
+  }
+  writeFile(dir / "Robot2_Odometry.dat", odo);
+  writeFile(dir / "Robot2_Groundtruth.dat", vicon);
+  const io::OdometryScale fit = io::fitOdometryScale(dir.path(), 1);
+  EXPECT_EQ(fit.robots, std::vector<int>{2});
+  EXPECT_EQ(fit.windows, 30);
+  EXPECT_NEAR(fit.v_scale, 0.9, 2e-3);  // the chord of each 1 s arc is 0.9997 of it
+  EXPECT_NEAR(fit.w_scale, 0.9, 1e-9);
+  std::filesystem::remove(dir / "Robot2_Groundtruth.dat");
+  EXPECT_THROW(io::fitOdometryScale(dir.path(), 1), core::InputError);  // no other Vicon
+}
+
+// Leave-one-out on mrclam7: the other four robots' Vicon calibrates robot 1's odometry.
+TEST(MrclamLoader, Mrclam7OdometryScaleLeaveOneOut) {
+  SKIP_WITHOUT("mrclam7");
+  const io::OdometryScale fit = io::fitOdometryScale(datasetsDir() + "/mrclam7", 1);
+  EXPECT_EQ(fit.robots, (std::vector<int>{2, 3, 4, 5}));
+  EXPECT_GT(fit.windows, 1000);
+  EXPECT_GT(fit.v_scale, 0.8);  // the commanded speed overstates the motion
+  EXPECT_LT(fit.v_scale, 0.97);
+  EXPECT_GT(fit.w_scale, 0.8);
+  EXPECT_LT(fit.w_scale, 0.97);
+}
+
 TEST(MrclamLoader, InsertsPosesAtMeasurementTimes) {
   TempDir dir;
   writeSmallMrclam(dir);
