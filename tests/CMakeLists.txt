@@ -31,6 +31,7 @@ set(OCSLAM_DATASET_TESTS
   "MrclamLoader.Mrclam7Robot1AgreesWithVicon"
   "MrclamLoader.MaxPosesTruncates"
   "MrclamLoader.Mrclam7OdometryScaleLeaveOneOut"
+  "FailedRuns.FejAndOcEkfOnMrclam7AreCaughtAndReportedNotAveraged"
   "VictoriaParkRawLoader.GoldenCountsOnTheShippedFiles"
   "VictoriaParkRawLoader.FrameAveragedControlsReproduceTheSampledDeadReckoning"
   "MapVictoriaPark.*"

@@ -14,6 +14,7 @@
 #include "ocslam/core/angles.h"
 #include "ocslam/core/input_error.h"
 #include "ocslam/eval/reference.h"
+#include "ocslam/io/mrclam.h"
 #include "ocslam/io/position_fixes.h"
 #include "ocslam/models/range_bearing_model.h"
 #include "ocslam/models/unicycle_model.h"
@@ -258,6 +259,26 @@ void expectFiniteOrFlagged(const std::string& json_path, const std::string& what
       EXPECT_TRUE(f.at(key).is_number() && std::isfinite(f.at(key).get<double>()))
           << what << ": " << f.at("name") << " " << key << " = " << f.at(key);
   }
+}
+
+// The FEJ-EKF and the OC-EKF diverge on MRCLAM robot 1 (docs/estimators.md, "FEJ and OC-EKF on
+// MRCLAM"): the health checks catch it, the run is reported with its step and reason and left
+// unscored, and the other estimators keep their scores.
+TEST(FailedRuns, FejAndOcEkfOnMrclam7AreCaughtAndReportedNotAveraged) {
+  if (!testing::datasetAvailable("mrclam7")) GTEST_SKIP() << "mrclam7 is absent";
+  io::MrclamOptions opt;
+  const core::Recording rec = io::loadMrclam(testing::datasetsDir() + "/mrclam7", opt);
+  for (const char* name : {"fej-ekf", "oc-ekf"}) {
+    SCOPED_TRACE(name);
+    const replay::EstimatorRun run = replay::runAndScore(rec, name, {});
+    EXPECT_GT(run.report.failure_step, 1000);
+    EXPECT_FALSE(run.report.failure_reason.empty());
+    EXPECT_FALSE(run.report.scored);  // no RMSE or NEES is reported for it
+  }
+  const replay::EstimatorRun ukf = replay::runAndScore(rec, "oc-ukf", {});
+  EXPECT_EQ(ukf.report.failure_step, -1);
+  EXPECT_TRUE(ukf.report.scored);
+  EXPECT_LT(ukf.report.errors.robot_position_rmse_m, 1.0);
 }
 
 TEST(ValueRangeEdges, NoAppAbortsAndEveryPrintedNumberIsFiniteOrFlagged) {
