@@ -836,6 +836,23 @@ TEST(HostileApps, CommandLineValuesAreChecked) {
           {"an empty result file name", "$B/ocslam-table ''", 2, "is empty"},
           {"an unknown option", rp + " --no-such-option", 2, "no-such-option"},
           {"an unknown --format", "$B/ocslam-replay -i in.clog --format g3o", 2, "g3o"},
+          {"--align sim3", rp + " --align sim3", 2, "--align must be none, se2 or first-pose"},
+          {"--align first-pose against GPS", rp + " --gps gps.txt --align first-pose", 2,
+           "first-pose needs a reference with headings"},
+          {"--known-landmarks on a corner log", rp + " --known-landmarks 6", 2,
+           "apply to MRCLAM inputs only"},
+          {"--known-landmarks with a robot id", "$B/ocslam-replay -i mr --known-landmarks 3", 2,
+           "--known-landmarks: expected landmark subject ids"},
+          {"--known-landmarks not surveyed", "$B/ocslam-replay -i mr --known-landmarks 99", 2,
+           "Landmark_Groundtruth.dat: expected landmark subject 99"},
+          {"--known-landmarks with an empty item", "$B/ocslam-replay -i mr --known-landmarks 6,,7",
+           2, "--known-landmarks"},
+          {"--odometry-scale 0,1", "$B/ocslam-replay -i mr --odometry-scale 0,1", 2,
+           "--odometry-scale: expected auto or V,W"},
+          {"--odometry-scale nan,1", "$B/ocslam-replay -i mr --odometry-scale nan,1", 2,
+           "--odometry-scale"},
+          {"--odometry-scale auto without the others' Vicon",
+           "$B/ocslam-replay -i mr --odometry-scale auto", 2, "expected another robot"},
       });
 }
 
