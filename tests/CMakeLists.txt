@@ -8,7 +8,8 @@ target_link_libraries(ocslam_tests PRIVATE ocslam::ocslam GTest::gtest GTest::gt
 target_compile_definitions(ocslam_tests PRIVATE
   OCSLAM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   OCSLAM_DATASETS_DEFAULT="${OCSLAM_DATASETS}"
-  OCSLAM_BIN_DIR="${PROJECT_BINARY_DIR}/apps")
+  OCSLAM_BIN_DIR="${PROJECT_BINARY_DIR}/apps"
+  OCSLAM_BUILD_DIR="${PROJECT_BINARY_DIR}")
 # The app-level tests run the executables, so build them first.
 if(OCSLAM_APPS)
   add_dependencies(ocslam_tests ${OCSLAM_APPS})
@@ -62,6 +63,7 @@ set(OCSLAM_APP_TESTS
   "Interrupt.SigtermStopsAMonteCarloStudyAndLeavesNoFile"
   "Interrupt.ASignalDuringThePlotsKeepsTheResultsAndStopsTheScript"
   "HostileApps.*"
+  "CustomEstimator.*"
   "Determinism.ReplayGivesByteIdenticalJsonAndCsvAcrossRuns"
   "Determinism.MonteCarloCurvesAreByteIdenticalForAnySeedRepeatAndThreadCount")
 # app and dataset: runs an executable on a real dataset.

@@ -1,5 +1,6 @@
 #include "ocslam/eval/report.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <sstream>
@@ -21,16 +22,20 @@ std::string cell(double v, int precision) {
 }  // namespace
 
 std::string formatTable(const std::string& title, const std::vector<EstimatorReport>& rows) {
-  constexpr int kLabel = 30, kCol = 12;
+  constexpr int kLabel = 30;
+  // Columns of 12, wider for a longer name, so that names never run together.
+  int kCol = 12;
+  for (const EstimatorReport& r : rows) kCol = std::max(kCol, static_cast<int>(r.name.size()) + 2);
+  kCol = std::min(kCol, 64);
   std::ostringstream out;
   out << title << "\n";
   auto rule = [&] { out << std::string(kLabel + kCol * rows.size(), '-') << "\n"; };
   auto line = [&](const std::string& label, auto value_of) {
-    char buf[64];
+    char buf[160];
     std::snprintf(buf, sizeof buf, "%-*s", kLabel, label.c_str());
     out << buf;
     for (const EstimatorReport& r : rows) {
-      std::snprintf(buf, sizeof buf, "%*s", kCol, value_of(r).c_str());
+      std::snprintf(buf, sizeof buf, "%*s", kCol, value_of(r).substr(0, 62).c_str());
       out << buf;
     }
     out << "\n";
