@@ -79,5 +79,9 @@ target_link_libraries(ocslam INTERFACE ${OCSLAM_LAYERS})
 
 install(TARGETS ocslam ${OCSLAM_LAYERS} EXPORT ocslamTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+# Every public header; the two internal ones (they include Ceres, a private dependency, and say
+# "Internal:") stay in the tree.
 install(DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/ocslam DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}
-  FILES_MATCHING PATTERN "*.h")
+  FILES_MATCHING PATTERN "*.h"
+  PATTERN "factors.h" EXCLUDE
+  PATTERN "map_continuation.h" EXCLUDE)

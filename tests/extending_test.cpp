@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <filesystem>
 #include <string>
 
 #include "test_support.h"
@@ -20,6 +21,10 @@ TEST(CustomEstimator, TheExampleBuildsAgainstAnInstalledOcslamAndRuns) {
   const std::string prefix = dir / "prefix", build = dir / "build";
   auto r = run("cmake --install " + std::string(OCSLAM_BUILD_DIR) + " --prefix " + prefix);
   ASSERT_EQ(r.status, 0) << r.output;
+  // Only public headers are installed: none that calls itself internal.
+  r = run("grep -rl '^// Internal:' " + prefix + "/include/ocslam || true");
+  EXPECT_EQ(r.output, "") << "internal headers installed";
+  EXPECT_TRUE(std::filesystem::exists(prefix + "/include/ocslam/registry/estimator_registry.h"));
   r = run("cmake -S " + testing::sourceDir() + "/examples/custom_estimator -B " + build +
           " -DCMAKE_BUILD_TYPE=Release -DCMAKE_PREFIX_PATH=" + prefix);
   ASSERT_EQ(r.status, 0) << r.output;
