@@ -9,7 +9,8 @@
 #   2. ocslam-replay of every filter scored against that MAP (the landmarks not given as KNOWN)
 #      and, when the folder has Vicon, against Vicon;
 # then one Markdown table per folder and reference (ocslam-table over the five robots, mean ±
-# std and median) with the paper's Table III beside it, and the MAP's error per robot.
+# std and median) with the paper's Table III beside it, and the MAP's error per robot; with
+# python3-matplotlib, each robot's trajectories over its Vicon track in OUT/<folder>_r<N>.plots/.
 # Writes OUT/table3.md (printed too) and every JSON and reference beside it. Options:
 #   --datasets DIR   the datasets folder (default $OCSLAM_DATASETS or ../shared/datasets)
 #   --out DIR        output folder (default table3)
@@ -77,7 +78,7 @@ for folder in "${folders[@]}"; do
       echo "table3.sh: $name robot $r: filters vs Vicon ..." >&2
       "$bin/ocslam-replay" -q -i "$folder" --robot "$r" --known-landmarks "$known" \
         --odometry-scale "$scale" -f "$filters" --landmarks unknown \
-        --json "$tag.vs_vicon.json" > /dev/null
+        --json "$tag.vs_vicon.json" --plot "$tag.plots" > /dev/null
       vs_vicon+=("$tag.vs_vicon.json")
     fi
   done
@@ -90,6 +91,8 @@ for folder in "${folders[@]}"; do
     echo
     if [[ $vicon == 1 ]]; then
       echo "### Against Vicon (no alignment)"
+      echo
+      echo "Trajectories over the Vicon track: \`${name}_r<N>.plots/\`."
       echo
       "$bin/ocslam-table" "${vs_vicon[@]}"
       echo
