@@ -283,7 +283,15 @@ def plot_replay(args):
         est_lm = lm(os.path.join(args.csv, n + "_landmarks.csv"))
         if est_lm and est_lm["x"]:
             ax.plot(est_lm["x"], est_lm["y"], ".", color=f"C{i % 10}", markersize=3)
-    ax.set_aspect("equal", adjustable="datalim")
+    if scored and rx and ry:
+        # The reference's extent with a margin of half its size: an estimate that diverged
+        # (a failed run keeps its last states in the CSV) must not shrink the others to a dot.
+        span = max(max(rx) - min(rx), max(ry) - min(ry), 1.0)
+        ax.set_xlim(min(rx) - 0.5 * span, max(rx) + 0.5 * span)
+        ax.set_ylim(min(ry) - 0.5 * span, max(ry) + 0.5 * span)
+        ax.set_aspect("equal", adjustable="box")
+    else:
+        ax.set_aspect("equal", adjustable="datalim")
     ax.set_xlabel("x (m)")
     ax.set_ylabel("y (m)")
     ax.set_title(f"{title}: trajectories and landmarks (dots: estimated landmarks)")
