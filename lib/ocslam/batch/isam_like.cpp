@@ -134,6 +134,33 @@ struct IsamLike::Graph {
     return finite;
   }
 
+  /// Every factor linearised at the current estimate, as the whitened system J delta = b
+  /// (b = -r) over the columns of the current ordering: J's entries into `triplets` (cleared
+  /// first), b into `b` (sized to the factors' rows); returns the cost 0.5 |r|^2 in `cost` and
+  /// false if any residual or Jacobian is not finite. `l` is the caller's scratch.
+  bool linearizeAll(std::vector<Eigen::Triplet<double>>* triplets, Eigen::VectorXd* b, double* cost,
+                    Linearization* l) {
+    triplets->clear();
+    int row = 0;
+    *cost = 0.0;
+    bool finite = true;
+    for (const auto& f : factors) {
+      finite = linearize(f.cost, f.vars[0], f.nvars > 1 ? f.vars[1] : -1, l) && finite;
+      for (int i = 0; i < f.rows; ++i) {
+        (*b)(row + i) = -l->r[i];
+        *cost += 0.5 * l->r[i] * l->r[i];
+        for (int k = 0; k < f.nvars; ++k) {
+          const Var& var = vars[f.vars[k]];
+          if (var.col < 0) continue;
+          for (int c = 0; c < var.dim; ++c)
+            triplets->emplace_back(row + i, var.col + c, l->J[k][i * var.dim + c]);
+        }
+      }
+      row += f.rows;
+    }
+    return finite;
+  }
+
   /// Eliminates factor f's rows, linearised by `l` at the current estimate, into R:
   /// J (delta - delta_hat) = -r, i.e. J delta = -r + J delta_hat (delta_hat: current solution).
   void eliminate(const Factor& f, const Linearization& l) {
@@ -537,24 +564,8 @@ bool IsamLike::gaussNewton() {
   g.stiff_sigma = isam_.lateral_sigma;
   for (int it = 0; it < isam_.gauss_newton_iterations + 1; ++it) {
     // Relinearise every factor at the current estimate: the whitened J and b = -r.
-    triplets.clear();
-    int row = 0;
     double cost = 0.0;
-    bool finite = true;
-    for (const auto& f : g.factors) {
-      finite = g.linearize(f.cost, f.vars[0], f.nvars > 1 ? f.vars[1] : -1, &l) && finite;
-      for (int i = 0; i < f.rows; ++i) {
-        b(row + i) = -l.r[i];
-        cost += 0.5 * l.r[i] * l.r[i];
-        for (int k = 0; k < f.nvars; ++k) {
-          const auto& var = g.vars[f.vars[k]];
-          if (var.col < 0) continue;
-          for (int c = 0; c < var.dim; ++c)
-            triplets.emplace_back(row + i, var.col + c, l.J[k][i * var.dim + c]);
-        }
-      }
-      row += f.rows;
-    }
+    const bool finite = g.linearizeAll(&triplets, &b, &cost, &l);
     // Diverging: the cost rose by more than rounding. Stalled: the last step was small and the
     // cost no longer falls, i.e. the iteration reached its rounding floor (about 1e-9 m here,
     // from the stiff lateral sigma): this linearisation is the converged one.
@@ -610,22 +621,8 @@ bool IsamLike::gaussNewton() {
                         &g.stiff_sigma);
   g.stiff_sigma = isam_.lateral_sigma;
   // R at Ceres' solution (one linearisation).
-  triplets.clear();
-  int row = 0;
-  bool finite = true;
-  for (const auto& f : g.factors) {
-    finite = g.linearize(f.cost, f.vars[0], f.nvars > 1 ? f.vars[1] : -1, &l) && finite;
-    for (int i = 0; i < f.rows; ++i) {
-      b(row + i) = -l.r[i];
-      for (int k = 0; k < f.nvars; ++k) {
-        const auto& var = g.vars[f.vars[k]];
-        if (var.col < 0) continue;
-        for (int c = 0; c < var.dim; ++c)
-          triplets.emplace_back(row + i, var.col + c, l.J[k][i * var.dim + c]);
-      }
-    }
-    row += f.rows;
-  }
+  double cost = 0.0;
+  const bool finite = g.linearizeAll(&triplets, &b, &cost, &l);
   J.setFromTriplets(triplets.begin(), triplets.end());
   if (!finite || !factorize(J, b, tail_start)) {
     stopped_ = true;
