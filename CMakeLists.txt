@@ -1,5 +1,5 @@
 cmake_minimum_required(VERSION 3.18)
-project(ocslam VERSION 0.3.0 LANGUAGES CXX)
+project(ocslam VERSION 0.4.0 LANGUAGES CXX)
 
 # Release by default: every figure this project prints is a timing or a long Monte-Carlo run.
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
@@ -47,10 +47,12 @@ if(BUILD_TESTING)
   add_subdirectory(tests)
 endif()
 
+# ocslam-perf (the scaling and dataset table, used by ocslam-report) is always built; the Google
+# Benchmark micro benchmarks (ocslam-bench) only with OCSLAM_BUILD_BENCHMARKS.
 if(OCSLAM_BUILD_BENCHMARKS)
   find_package(benchmark REQUIRED)
-  add_subdirectory(bench)
 endif()
+add_subdirectory(bench)
 
 include(CMakePackageConfigHelpers)
 install(EXPORT ocslamTargets NAMESPACE ocslam:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/ocslam)

@@ -26,7 +26,11 @@
 #include <string>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
 #include "ocslam/app/app_main.h"
+#include "ocslam/io/atomic_file.h"
+#include "ocslam/output/version.h"
 #include "ocslam/io/victoria_park_isam.h"
 #include "ocslam/registry/estimator_registry.h"
 #include "ocslam/replay/replay_engine.h"
@@ -46,6 +50,7 @@ struct Options {
   double full_budget_s = 90.0;
   double vp_full_budget_s = 150.0;
   bool victoria = true, scaling = true, memory = true, vp_full = true;
+  std::string json;  ///< --json FILE: the figures of the table, machine-readable
 };
 
 std::vector<int> parseIntList(const std::string& s) {
@@ -481,6 +486,58 @@ void printMemory(const MemoryReport& mem) {
               mem.rss_after.back().second, met(mem.rss_after.back().second * 1.048576 <= 50.0));
 }
 
+/// --json: the figures of sections 1-3 as printed, seconds per call (docs/performance.md).
+void writeJson(const std::string& path, const VictoriaResult& v, const MemoryReport& mem,
+               const std::vector<ScalingPoint>& pts, const Options& opt) {
+  nlohmann::json j;
+  j["version"] = output::version();
+  j["clock"] = "thread CPU time (CLOCK_THREAD_CPUTIME_ID)";
+  if (opt.victoria) {
+    nlohmann::json vic;
+    vic["poses"] = v.poses;
+    vic["rounds"] = opt.rounds;
+    vic["loop_s"] = v.loop_s;
+    vic["replay_s"] = v.replay_s;
+    vic["rank2_bound_s"] = v.bound_s;
+    j["victoria_park"] = vic;
+  }
+  if (opt.scaling) {
+    std::vector<std::string> names = perf::constantSizeEstimators();
+    names.push_back("full-ukf");
+    nlohmann::json sc = nlohmann::json::array();
+    for (const ScalingPoint& p : pts) {
+      nlohmann::json e;
+      e["landmarks"] = p.M;
+      e["n"] = p.n;
+      e["update_s"] = p.upd_s;
+      e["propagation_s"] = p.prop_s;
+      e["rank2_bound_s"] = p.bound_s;
+      sc.push_back(e);
+    }
+    nlohmann::json exponents;
+    for (const auto& name : names) {
+      std::vector<double> x, yu, yp;
+      for (const ScalingPoint& p : pts) {
+        if (!p.upd_s.count(name)) continue;
+        x.push_back(p.n);
+        yu.push_back(p.upd_s.at(name));
+        yp.push_back(p.prop_s.at(name));
+      }
+      if (x.size() >= 2)
+        exponents[name] = {{"update", perf::logLogSlope(x, yu)},
+                           {"propagation", perf::logLogSlope(x, yp)}};
+    }
+    j["scaling"] = {{"rounds", opt.scaling_rounds},
+                    {"full_ukf_budget_s", opt.full_budget_s},
+                    {"points", sc},
+                    {"exponents", exponents}};
+  }
+  if (opt.memory && mem.ok) j["peak_memory_mib"] = mem.rss_after.back().second;
+  io::AtomicFile f(path);
+  f.stream() << j.dump(2) << "\n";
+  f.commit();
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -499,7 +556,8 @@ int main(int argc, char** argv) {
         "Victoria Park replay of all\nestimators, in a fresh child process. Times are thread CPU "
         "time; ratios come from the same run.\n\n"
         "Options");
-    desc.add_options()("help,h", "print this help")(
+    desc.add_options()("help,h", "print this help")("version", "print the version and exit")(
+        "json", po::value(&opt.json), "also write the figures as JSON to this file")(
         "dataset", po::value(&opt.dataset),
         "Victoria Park graph (default $OCSLAM_DATASETS/victoria_park_isam/victoria_park.txt)")(
         "rounds", po::value(&opt.rounds)->default_value(opt.rounds),
@@ -526,6 +584,10 @@ int main(int argc, char** argv) {
     po::notify(vm);
     if (vm.count("help")) {
       std::cout << desc << "\n";
+      return app::kExitOk;
+    }
+    if (vm.count("version")) {
+      std::cout << "ocslam-perf " << output::version() << "\n";
       return app::kExitOk;
     }
     opt.landmarks = parseIntList(landmarks);
@@ -555,6 +617,7 @@ int main(int argc, char** argv) {
     if (opt.victoria) printVictoria(vic, mem, opt);
     if (opt.scaling) printScaling(sc, opt);
     if (opt.memory) printMemory(mem);
+    if (!opt.json.empty()) writeJson(opt.json, vic, mem, sc, opt);
     return app::kExitOk;
   });
 }

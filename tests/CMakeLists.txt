@@ -70,7 +70,9 @@ set(OCSLAM_APP_TESTS
 set(OCSLAM_APP_DATASET_TESTS
   "RealDatasetReplay.*"
   "ConvertAppDataset.*"
-  "Determinism.ReplayOfARealDatasetExcerptIsRepeatable")
+  "Determinism.ReplayOfARealDatasetExcerptIsRepeatable"
+  "Report.*"
+  "ReportTool.*")
 
 function(ocslam_discover_tier tier label filter)
   gtest_discover_tests(ocslam_tests TEST_FILTER "${filter}" TEST_LIST ocslam_${tier}_tests

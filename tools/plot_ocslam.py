@@ -149,13 +149,21 @@ def _legend(ax):
     ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), borderaxespad=0.0)
 
 
+def _dpi():
+    """$OCSLAM_PLOT_DPI (tools/ocslam-report sets it for smaller figures), else 100."""
+    try:
+        return max(20, min(600, int(os.environ.get("OCSLAM_PLOT_DPI", "100"))))
+    except ValueError:
+        return 100
+
+
 def _save(fig, out, name):
     """Writes a figure to a temporary name and renames it, so that a figure is whole or absent
     (an interrupt raises in savefig and the finally clause removes the temporary)."""
     path = os.path.join(out, name)
     tmp = os.path.join(out, f".ocslam-plot-{os.getpid()}-{name}")
     try:
-        fig.savefig(tmp, bbox_inches="tight", format="png")
+        fig.savefig(tmp, bbox_inches="tight", format="png", dpi=_dpi())
         os.replace(tmp, path)
     finally:
         if os.path.exists(tmp):

@@ -17,6 +17,7 @@
 #   --known LIST     KNOWN landmark subjects (default 6,9,11,16,19)
 #   --filters LIST   the estimators (default std-ekf,fej-ekf,oc-ekf,std-ukf,oc-ukf)
 #   --robots LIST    the robots (default 1 2 3 4 5)
+#   --max-poses N    only the first N poses of each robot (a quick look; default all)
 set -euo pipefail
 root="$(cd "$(dirname "$0")/.." && pwd)"
 bin="${OCSLAM_BIN:-$root/build/apps}"
@@ -25,6 +26,7 @@ out=table3
 known=6,9,11,16,19
 filters=std-ekf,fej-ekf,oc-ekf,std-ukf,oc-ukf
 robots="1 2 3 4 5"
+limit=()
 folders=()
 while [[ $# -gt 0 ]]; do
   case "$1" in
@@ -33,7 +35,8 @@ while [[ $# -gt 0 ]]; do
     --known) known="$2"; shift 2 ;;
     --filters) filters="$2"; shift 2 ;;
     --robots) robots="$2"; shift 2 ;;
-    -h|--help) sed -n '2,20p' "$0"; exit 0 ;;
+    --max-poses) limit=(--max-poses "$2"); shift 2 ;;
+    -h|--help) sed -n '2,21p' "$0"; exit 0 ;;
     -*) echo "table3.sh: unknown option $1" >&2; exit 2 ;;
     *) folders+=("$1"); shift ;;
   esac
@@ -67,17 +70,17 @@ for folder in "${folders[@]}"; do
     tag="$out/${name}_r$r"
     echo "table3.sh: $name robot $r: MAP ..." >&2
     "$bin/ocslam-map" -q -i "$folder" --robot "$r" --known-landmarks "$known" \
-      --odometry-scale "$scale" --out "$tag.ref" --json "$tag.map.json" > "$tag.map.txt"
+      --odometry-scale "$scale" "${limit[@]}" --out "$tag.ref" --json "$tag.map.json" > "$tag.map.txt"
     map_results+=("$tag.map.json")
     echo "table3.sh: $name robot $r: filters vs MAP ..." >&2
     "$bin/ocslam-replay" -q -i "$folder" --robot "$r" --known-landmarks "$known" \
-      --odometry-scale "$scale" -f "$filters" -r "$tag.ref" --landmarks unknown \
+      --odometry-scale "$scale" "${limit[@]}" -f "$filters" -r "$tag.ref" --landmarks unknown \
       --json "$tag.vs_map.json" > /dev/null
     vs_map+=("$tag.vs_map.json")
     if [[ $vicon == 1 ]]; then
       echo "table3.sh: $name robot $r: filters vs Vicon ..." >&2
       "$bin/ocslam-replay" -q -i "$folder" --robot "$r" --known-landmarks "$known" \
-        --odometry-scale "$scale" -f "$filters" --landmarks unknown \
+        --odometry-scale "$scale" "${limit[@]}" -f "$filters" --landmarks unknown \
         --json "$tag.vs_vicon.json" --plot "$tag.plots" > /dev/null
       vs_vicon+=("$tag.vs_vicon.json")
     fi
