@@ -21,17 +21,16 @@
 #include <cstdio>
 #include <iostream>
 #include <map>
+#include <nlohmann/json.hpp>
 #include <sstream>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
-#include <nlohmann/json.hpp>
-
 #include "ocslam/app/app_main.h"
 #include "ocslam/io/atomic_file.h"
-#include "ocslam/output/version.h"
 #include "ocslam/io/victoria_park_isam.h"
+#include "ocslam/output/version.h"
 #include "ocslam/registry/estimator_registry.h"
 #include "ocslam/replay/replay_engine.h"
 #include "perf_common.h"

@@ -60,7 +60,7 @@ std::vector<std::string> lines(const std::string& text) {
 
 /// The report with what depends on the machine masked: the provenance block, every time
 /// (a number with a unit: s, µs, ×), every fitted exponent (n^x), and the verdict of a claim
-/// whose evidence holds such a figure.
+/// whose evidence holds such a figure. Figure lines are left out (they need matplotlib).
 std::string masked(const std::string& text) {
   static const std::regex timing(R"(-?[0-9][0-9.e+-]*\s?(s|µs|×)(?![A-Za-z])|n\^-?[0-9.]+)");
   static const std::regex verdict(R"(\*\*(holds|does not hold|not measurable here)\*\*)");
@@ -72,6 +72,7 @@ std::string masked(const std::string& text) {
       if (l == "<!-- /provenance -->") in_provenance = false;
       continue;
     }
+    if (l.rfind("![", 0) == 0) continue;  // figures: present only with matplotlib
     std::string m = std::regex_replace(l, timing, "T");
     if (m != l) m = std::regex_replace(m, verdict, "V");
     out += m + "\n";
@@ -83,9 +84,9 @@ TEST_F(Report, QuickReportHasEverySectionTheClaimsAndTheFigures) {
   ASSERT_EQ(status_, 0) << output_;
   const std::string md = readme();
   for (const char* section :
-       {"## Provenance", "## The paper's claims", "## Table I:", "## Table II:", "## Table III:",
-        "### Simulated indoor run", "### Real indoor data", "## Table IV:", "## Cost:",
-        "## Observability:"})
+       {"## Provenance", "## The paper's claims",
+        "## Table I:", "## Table II:", "## Table III:", "### Simulated indoor run",
+        "### Real indoor data", "## Table IV:", "## Cost:", "## Observability:"})
     EXPECT_NE(md.find(std::string("\n") + section), std::string::npos) << section;
   // Provenance: commit, build, libraries, machine, seeds, per-study wall times, checksums.
   for (const char* item : {"| ocslam |", "commit", "| build |", "| libraries |", "| machine |",
@@ -132,15 +133,14 @@ TEST_F(Report, QuickReportHasEverySectionTheClaimsAndTheFigures) {
   }
   if (run("/usr/bin/python3 -c 'import matplotlib'").status == 0) {
     for (const char* fig : {"figures/table1/mc_nees.png", "figures/table2/mc_nees.png",
-                            "figures/indoor_vs_map/replay_trajectory.png",
-                            "figures/cost/cost.png"})
+                            "figures/indoor_vs_map/replay_trajectory.png", "figures/cost/cost.png"})
       EXPECT_NE(md.find(fig), std::string::npos) << fig;
     EXPECT_GE(shown, 8);
   }
   // The JSON of every study is beside the report.
   for (const char* f : {"json/table1.json", "json/table2.json", "json/table2-low-noise.json",
-                        "json/indoor.vs_map.json", "json/indoor.vs_truth.json",
-                        "json/cost.json", "json/observability.json"})
+                        "json/indoor.vs_map.json", "json/indoor.vs_truth.json", "json/cost.json",
+                        "json/observability.json"})
     EXPECT_TRUE(fs::exists(out_ + "/" + f)) << f;
   // A section whose dataset is absent says so instead of failing.
   if (!datasetAvailable("victoria_park_raw")) {
