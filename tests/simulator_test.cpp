@@ -446,6 +446,9 @@ TEST(Simulator, CheckedInIndoorRecordingIsWhatTheSimulatorWrites) {
   EXPECT_EQ(rec.steps.size(), 2377u);
   EXPECT_EQ(rec.known.size(), 20u);
   EXPECT_TRUE(rec.hasTruth());
+  std::size_t measurements = 0;  // quoted in data/README.md and docs/formats.md
+  for (const core::Step& s : rec.steps) measurements += s.observations.size();
+  EXPECT_EQ(measurements, 10731u);
 }
 
 // ---- the app -----------------------------------------------------------------------------------
