@@ -8,6 +8,7 @@
 #include <cmath>
 #include <fstream>
 #include <limits>
+#include <map>
 #include <memory>
 #include <sstream>
 
@@ -268,10 +269,12 @@ TEST(FailedRuns, FejAndOcEkfOnMrclam7AreCaughtAndReportedNotAveraged) {
   if (!testing::datasetAvailable("mrclam7")) GTEST_SKIP() << "mrclam7 is absent";
   io::MrclamOptions opt;
   const core::Recording rec = io::loadMrclam(testing::datasetsDir() + "/mrclam7", opt);
+  // The steps docs/estimators.md quotes ("FEJ and OC-EKF on MRCLAM").
+  const std::map<std::string, int> expected_step = {{"fej-ekf", 14257}, {"oc-ekf", 17289}};
   for (const char* name : {"fej-ekf", "oc-ekf"}) {
     SCOPED_TRACE(name);
     const replay::EstimatorRun run = replay::runAndScore(rec, name, {});
-    EXPECT_GT(run.report.failure_step, 1000);
+    EXPECT_EQ(run.report.failure_step, expected_step.at(name));
     EXPECT_FALSE(run.report.failure_reason.empty());
     EXPECT_FALSE(run.report.scored);  // no RMSE or NEES is reported for it
   }
