@@ -8,6 +8,7 @@
 
 #include <chrono>
 #include <filesystem>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <regex>
 #include <set>
@@ -188,6 +189,25 @@ TEST(ReportTool, AnswersHelpAndVersionAndRefusesAFolderThatIsNotAReport) {
   EXPECT_EQ(r.status, 2) << r.output;
   EXPECT_NE(r.output.find("no ocslam apps"), std::string::npos) << r.output;
   EXPECT_FALSE(fs::exists(dir / "x"));
+}
+
+TEST(ReportTool, AbsentDatasetsAreReportedInTheirSectionsAndTheReportGoesOn) {
+  TempDir dir;
+  fs::create_directory(dir / "no-datasets");
+  const RunResult r =
+      run(reportTool() + " --quick -q --only mrclam,victoria,observability" + " --datasets '" +
+          (dir / "no-datasets") + "' --out '" + (dir / "report") + "' --bin '" + buildDir() + "'");
+  ASSERT_EQ(r.status, 0) << r.output;
+  const std::string md = readFile(dir / "report/README.md");
+  EXPECT_NE(md.find("Not measurable here: no mrclam7 or mrclam1"), std::string::npos) << md;
+  EXPECT_NE(md.find("Raw log: not measurable here: no victoria_park_raw"), std::string::npos);
+  EXPECT_NE(md.find("Graph: not measurable here: no victoria_park_isam"), std::string::npos);
+  const nlohmann::json j = nlohmann::json::parse(readFile(dir / "report/report.json"));
+  std::map<std::string, std::string> verdict;
+  for (const auto& c : j.at("claims")) verdict[c.at("id")] = c.at("verdict");
+  for (const char* id : {"C10", "C13", "C14", "C1", "C9"})
+    EXPECT_EQ(verdict[id], "not measurable here") << id;
+  EXPECT_EQ(verdict["C18"], "holds");  // the observability study ran
 }
 
 TEST(ReportTool, AnInterruptLeavesNoReportAndNoTemporary) {
