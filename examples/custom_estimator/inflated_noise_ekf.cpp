@@ -1,7 +1,5 @@
 #include "inflated_noise_ekf.h"
 
-#include <Eigen/LU>
-
 namespace example {
 
 using namespace ocslam;
@@ -30,12 +28,7 @@ estimators::UpdateLinearization InflatedNoiseEkf::linearizeUpdate(int slot,
   estimators::UpdateLinearization lin;
   lin.z_hat = measurement_->predict(x, p_L);
   measurement_->jacobians(x(2), p_L - x.head<2>(), &lin.H_R, &lin.H_L);
-  const int li = estimators::SlamState::index(slot);
-  const auto P = state_.cov();
-  lin.S = lin.H_R * P.topLeftCorner<3, 3>() * lin.H_R.transpose() +
-          lin.H_R * P.block<3, 2>(0, li) * lin.H_L.transpose() +
-          lin.H_L * P.block<2, 3>(li, 0) * lin.H_R.transpose() +
-          lin.H_L * P.block<2, 2>(li, li) * lin.H_L.transpose() + obs.R;
+  lin.S = innovationCovariance(slot, lin.H_R, lin.H_L, obs.R);  // H P H^T + R
   return lin;
 }
 
@@ -46,11 +39,7 @@ estimators::InitializationLinearization InflatedNoiseEkf::linearizeInitializatio
   estimators::InitializationLinearization lin;
   lin.p_L = model.inverse(x, obs.z);
   model.jacobians(x(2), lin.p_L - x.head<2>(), &lin.H_R, &lin.H_L);
-  const Eigen::Matrix2d H_L_inv = Eigen::Matrix2d(lin.H_L).inverse();
-  lin.A_x = -H_L_inv * lin.H_R;
-  lin.P_LL = H_L_inv *
-             (lin.H_R * state_.robotCov() * lin.H_R.transpose() + Eigen::Matrix2d(obs.R)) *
-             H_L_inv.transpose();
+  initializationFromJacobians(obs.R, &lin);  // A_x and P_LL of the inverted measurement
   return lin;
 }
 

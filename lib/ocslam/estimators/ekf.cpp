@@ -158,12 +158,7 @@ UpdateLinearization Ekf::linearizeUpdate(int slot, const core::Observation& obs)
   Eigen::Vector2d dp;
   measurementPoint(slot, obs.landmark_id, p_L, &phi, &dp);
   measurement_->jacobians(phi, dp, &lin.H_R, &lin.H_L);
-  const int li = SlamState::index(slot);
-  const auto P = state_.cov();
-  lin.S = lin.H_R * P.topLeftCorner<3, 3>() * lin.H_R.transpose() +
-          lin.H_R * P.block<3, 2>(0, li) * lin.H_L.transpose() +
-          lin.H_L * P.block<2, 3>(li, 0) * lin.H_R.transpose() +
-          lin.H_L * P.block<2, 2>(li, li) * lin.H_L.transpose() + obs.R;
+  lin.S = innovationCovariance(slot, lin.H_R, lin.H_L, obs.R);
   return lin;
 }
 
@@ -176,12 +171,7 @@ InitializationLinearization Ekf::linearizeInitialization(const core::Observation
   Eigen::Vector2d dp;
   measurementPoint(-1, obs.landmark_id, lin.p_L, &phi, &dp);
   model.jacobians(phi, dp, &lin.H_R, &lin.H_L);
-  const Eigen::Matrix2d H_L_inv = Eigen::Matrix2d(lin.H_L).inverse();
-  // P_Lx = -H_L^-1 H_R P_Rx, P_LL = H_L^-1 (H_R P_RR H_R^T + R) H_L^-T (docs/oc-ekf.md)
-  lin.A_x = -H_L_inv * lin.H_R;
-  const Eigen::Matrix2d inner =
-      lin.H_R * state_.robotCov() * lin.H_R.transpose() + Eigen::Matrix2d(obs.R);
-  lin.P_LL = H_L_inv * inner * H_L_inv.transpose();
+  initializationFromJacobians(obs.R, &lin);  // P_Lx = -H_L^-1 H_R P_Rx, P_LL (docs/oc-ekf.md)
   return lin;
 }
 

@@ -1,6 +1,7 @@
 #include "ocslam/estimators/estimator.h"
 
 #include <Eigen/Cholesky>
+#include <Eigen/LU>
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -173,6 +174,26 @@ bool Estimator::kalmanUpdate(const Eigen::Ref<const Eigen::MatrixXd>& PHt, const
   // P exactly symmetric.
   symmetricDowndate(state_.cov().data(), state_.cov().outerStride(), n, w0, ldw, m);
   return true;
+}
+
+MeasCov LandmarkFilter::innovationCovariance(int slot, const MeasJacRobot& H_R,
+                                             const MeasJacLandmark& H_L, const MeasCov& R) const {
+  const int li = SlamState::index(slot);
+  const auto P = state_.cov();
+  // (22) with H = [H_R 0 ... H_L ... 0]: the four blocks of P that H touches.
+  return H_R * P.topLeftCorner<3, 3>() * H_R.transpose() +
+         H_R * P.block<3, 2>(0, li) * H_L.transpose() +
+         H_L * P.block<2, 3>(li, 0) * H_R.transpose() +
+         H_L * P.block<2, 2>(li, li) * H_L.transpose() + R;
+}
+
+void LandmarkFilter::initializationFromJacobians(const MeasCov& R,
+                                                 InitializationLinearization* lin) const {
+  const Eigen::Matrix2d H_L_inv = Eigen::Matrix2d(lin->H_L).inverse();
+  lin->A_x = -H_L_inv * lin->H_R;
+  const Eigen::Matrix2d inner =
+      lin->H_R * state_.robotCov() * lin->H_R.transpose() + Eigen::Matrix2d(R);
+  lin->P_LL = H_L_inv * inner * H_L_inv.transpose();
 }
 
 void LandmarkFilter::reset(const core::Recording& recording) {

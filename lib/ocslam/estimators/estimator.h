@@ -186,6 +186,16 @@ class LandmarkFilter : public Estimator {
   virtual void afterPropagation(const PropagationLinearization&) {}
   virtual void afterInitialization(int /*slot*/, const InitializationLinearization&) {}
 
+  /// For EKF-style linearisations. The innovation covariance (22) S = H P H^T + R of a
+  /// measurement of landmark `slot` whose Jacobian is H_R on the robot and H_L on the landmark,
+  /// from the robot and landmark blocks of P only (O(1), whatever n).
+  MeasCov innovationCovariance(int slot, const MeasJacRobot& H_R, const MeasJacLandmark& H_L,
+                               const MeasCov& R) const;
+  /// Fills lin->A_x and lin->P_LL of a landmark initialised by inverting a measurement whose
+  /// Jacobians are lin->H_R and lin->H_L (2 x 2, invertible): A_x = -H_L^-1 H_R and
+  /// P_LL = H_L^-1 (H_R P_RR H_R^T + R) H_L^-T (docs/oc-ekf.md).
+  void initializationFromJacobians(const MeasCov& R, InitializationLinearization* lin) const;
+
  private:
   Eigen::MatrixXd PHt_buffer_;  ///< the update's reused n x m workspace: P H^T (40)
 };
