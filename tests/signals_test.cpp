@@ -13,6 +13,7 @@
 #include <chrono>
 #include <csignal>
 #include <filesystem>
+#include <functional>
 #include <map>
 #include <nlohmann/json.hpp>
 #include <string>
@@ -181,31 +182,37 @@ TEST(Interrupt, SigtermStopsAMonteCarloStudyAndLeavesNoFile) {
 }
 
 // The signal arrives while an output is half written: the handler removes the temporary.
+/// Runs `body` as an app (app::runMain, its signal handling included) in a forked child whose
+/// stderr goes to `err`, and returns the child's exit status (-1 if it did not exit).
+int exitStatusOfAppInAChild(const std::string& err, const std::function<int()>& body) {
+  const pid_t pid = ::fork();
+  if (pid < 0) return -1;
+  if (pid == 0) {
+    const int fd = ::open(err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    ::dup2(fd, STDERR_FILENO);
+    io::forgetCommittedOutputs();  // this test process wrote files before the fork
+    const int code = app::runMain("signals-test", body);
+    ::_exit(code == 0 ? 99 : code);
+  }
+  int st = 0;
+  if (::waitpid(pid, &st, 0) != pid || !WIFEXITED(st)) return -1;
+  return WEXITSTATUS(st);
+}
+
 TEST(Interrupt, ASignalWhileAnOutputIsOpenRemovesItsTemporary) {
   for (const int sig : {SIGINT, SIGTERM}) {
     SCOPED_TRACE(sig);
     TempDir dir;
     const std::string out = dir / "result.json", err = dir / "stderr.txt";
-    const pid_t pid = ::fork();
-    ASSERT_GE(pid, 0);
-    if (pid == 0) {
-      const int fd = ::open(err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-      ::dup2(fd, STDERR_FILENO);
-      io::forgetCommittedOutputs();  // this test process wrote files before the fork
-      const int code = app::runMain("signals-test", [&]() -> int {
-        io::AtomicFile file(out);
-        file.stream() << std::string(100000, 'x');
-        file.stream().flush();
-        ::raise(sig);  // the handler exits; the lines below never run
-        file.commit();
-        return 0;
-      });
-      ::_exit(code == 0 ? 99 : code);
-    }
-    int st = 0;
-    ASSERT_EQ(::waitpid(pid, &st, 0), pid);
-    ASSERT_TRUE(WIFEXITED(st));
-    EXPECT_EQ(WEXITSTATUS(st), 128 + sig);
+    const int status = exitStatusOfAppInAChild(err, [&]() -> int {
+      io::AtomicFile file(out);
+      file.stream() << std::string(100000, 'x');
+      file.stream().flush();
+      ::raise(sig);  // the handler exits; the lines below never run
+      file.commit();
+      return 0;
+    });
+    EXPECT_EQ(status, 128 + sig);
     EXPECT_EQ(entries(dir.path()), std::vector<std::string>{"stderr.txt"});
     EXPECT_NE(readFile(err).find("no output written"), std::string::npos);
   }
@@ -219,25 +226,14 @@ TEST(Interrupt, AnOutputBatchCommitsTogetherAndTheMessageListsWhatIsKept) {
     TempDir dir;
     const std::string err = dir / "stderr.txt";
     const std::vector<std::string> outs = {dir / "a.json", dir / "b.csv", dir / "c.csv"};
-    const pid_t pid = ::fork();
-    ASSERT_GE(pid, 0);
-    if (pid == 0) {
-      const int fd = ::open(err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-      ::dup2(fd, STDERR_FILENO);
-      io::forgetCommittedOutputs();  // this test process wrote files before the fork
-      const int code = app::runMain("signals-test", [&]() -> int {
-        io::OutputBatch batch;
-        for (const std::string& o : outs) io::writeFileAtomically(o, "complete\n");
-        if (commit_first) batch.commit();
-        ::raise(SIGTERM);
-        return 0;
-      });
-      ::_exit(code == 0 ? 99 : code);
-    }
-    int st = 0;
-    ASSERT_EQ(::waitpid(pid, &st, 0), pid);
-    ASSERT_TRUE(WIFEXITED(st));
-    EXPECT_EQ(WEXITSTATUS(st), 128 + SIGTERM);
+    const int status = exitStatusOfAppInAChild(err, [&]() -> int {
+      io::OutputBatch batch;
+      for (const std::string& o : outs) io::writeFileAtomically(o, "complete\n");
+      if (commit_first) batch.commit();
+      ::raise(SIGTERM);
+      return 0;
+    });
+    EXPECT_EQ(status, 128 + SIGTERM);
     const std::string said = readFile(err);
     if (!commit_first) {
       EXPECT_EQ(entries(dir.path()), std::vector<std::string>{"stderr.txt"});
