@@ -22,6 +22,15 @@
 namespace ocslam {
 namespace {
 
+// Batch steps every N steps, odometry-only ones included (IsamLikeOptions::
+// count_informative_steps off), so that a test knows where they fall.
+batch::IsamLikeOptions everyStep(int n = 100) {
+  batch::IsamLikeOptions io;
+  io.batch_every = n;
+  io.count_informative_steps = false;
+  return io;
+}
+
 core::Recording circle(int loops, std::uint64_t seed) {
   sim::CircleScenario sc;
   sc.loops = loops;
@@ -33,8 +42,7 @@ TEST(IsamLike, ZeroNoiseRecordingGivesTheTruth) {
   sc.loops = 1;
   sc.noise = false;
   const core::Recording rec = sim::simulate(sc, 3);
-  batch::IsamLikeOptions io;
-  io.batch_every = 50;
+  batch::IsamLikeOptions io = everyStep(50);
   batch::IsamLike est({}, io);
   double worst = 0;
   replay::replay(rec, est, [&](int k, const estimators::SlamState& s) {
@@ -91,8 +99,7 @@ TEST(IsamLike, ResolvesEveryNSteps) {
   rec.steps.resize(150);
   rec.truth.resize(150);
   for (int n : {1, 37, 100}) {  // 149 re-solves, 4, 1
-    batch::IsamLikeOptions io;
-    io.batch_every = n;
+    batch::IsamLikeOptions io = everyStep(n);
     batch::IsamLike est({}, io);
     const replay::ReplayResult r = replay::replay(rec, est);
     const int last = static_cast<int>(rec.steps.size()) - 1;
@@ -113,8 +120,7 @@ TEST(IsamLike, FullResolveEveryStepMatchesTheBatchSolutionOfThePrefix) {
   rec.steps.resize(120);
   rec.truth.resize(120);
   rec.steps.back().observations.clear();
-  batch::IsamLikeOptions io;
-  io.batch_every = 1;
+  batch::IsamLikeOptions io = everyStep(1);
   batch::IsamLike est({}, io);
   replay::replay(rec, est);
   // A second smoother with a different period ends with a full re-solve at the same step
@@ -135,12 +141,16 @@ TEST(IsamLike, AfterAResolveTheEstimateAndMarginalsAreTheBatchMapOnes) {
   rec.steps.resize(101);
   rec.truth.resize(101);
   rec.steps.back().observations.clear();
-  batch::IsamLike est({});
+  batch::IsamLike est({}, everyStep());
   replay::replay(rec, est);
   ASSERT_EQ(est.isamCounters().batch_steps_at, std::vector<int>{100});
   batch::MapOptions mo;
   mo.init = batch::Initialization::kDeadReckoning;
   mo.compute_covariance = true;
+  // Ceres' own stopping rules tightened: at its defaults (1e-12) LM stops ~1e-5 m short (the
+  // smoother's Gauss-Newton, halving a step that raises the cost, no longer hands this batch
+  // step to Ceres).
+  mo.function_tolerance = mo.gradient_tolerance = mo.parameter_tolerance = 1e-16;
   const batch::MapResult map = replay::solveMapFromGuesses(rec, mo);
   ASSERT_TRUE(map.summary.usable);
   const estimators::SlamState& s = est.state();
@@ -160,8 +170,7 @@ TEST(IsamLike, AfterEveryBatchStepTheEstimateIsTheBatchMap) {
   // Batch steps at 25, 50, 75, 100: at each, the newest pose and every landmark must be the
   // batch MAP of the same prefix (ocslam-map's Ceres solve from dead reckoning), to 1e-6.
   const core::Recording full = circle(1, 9);
-  batch::IsamLikeOptions io;
-  io.batch_every = 25;
+  batch::IsamLikeOptions io = everyStep(25);
   for (int k : {25, 50, 75, 100}) {
     core::Recording rec = full;
     rec.steps.resize(k + 1);
@@ -198,7 +207,7 @@ TEST(IsamLike, StoppingOnTheContractionEstimateKeepsTheBatchMapAndSavesIteration
   rec.steps.resize(k + 1);
   rec.truth.resize(k + 1);
   rec.steps.back().observations.clear();  // the state right after the batch step at k
-  batch::IsamLikeOptions fast, tight;
+  batch::IsamLikeOptions fast = everyStep(), tight = everyStep();
   tight.accuracy = 0.0;
   batch::IsamLike a({}, fast), b({}, tight);
   replay::replay(rec, a);
@@ -237,7 +246,10 @@ TEST(IsamLike, CholeskyOfTheNormalEquationsGivesTheQrFactorsEstimate) {
   batch::IsamLike a({}), b({}, qr);
   replay::replay(rec, a);
   replay::replay(rec, b);
-  EXPECT_EQ(a.isamCounters().cholesky_factorizations, a.isamCounters().gauss_newton_iterations);
+  // Every iteration factorises by Cholesky, except the chord iterations (relinearize_step),
+  // which reuse the last factor.
+  EXPECT_EQ(a.isamCounters().cholesky_factorizations,
+            a.isamCounters().gauss_newton_iterations - a.isamCounters().chord_iterations);
   EXPECT_GT(a.isamCounters().cholesky_factorizations, 0);
   EXPECT_EQ(b.isamCounters().cholesky_factorizations, 0);
   EXPECT_LT((a.state().robot() - b.state().robot()).norm(), 1e-6);

@@ -9,23 +9,15 @@ Eigen::MatrixXd recoverTrailingCovariance(const SqrtInformation& R, int first) {
   if (first < R.tailStart() || first > n)
     throw std::invalid_argument("recoverTrailingCovariance: columns outside the tail");
   const int m = n - first, off = first - R.tailStart();
-  const auto T = R.tailBlock();
-  const double* base = T.data();
-  const Eigen::Index stride = T.outerStride();
-  // Sigma is symmetric: row j holds column j, so both reads below are contiguous.
-  Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> S(m, m);
-  for (int j = m - 1; j >= 0; --j) {
-    for (int i = j; i >= 0; --i) {
-      const double* r = base + (off + i) * stride + off;              // row i of R, local columns
-      const double* s = S.data() + static_cast<Eigen::Index>(j) * m;  // Sigma_{k j}, k > i
-      double acc = 0.0;
-      for (int k = i + 1; k < m; ++k) acc += r[k] * s[k];
-      const double rii = r[i];
-      const double v = i == j ? (1.0 / rii - acc) / rii : -acc / rii;
-      S(j, i) = v;
-      S(i, j) = v;
-    }
-  }
+  // The tail is dense, so the recursion's entries are all those of Sigma = T^-1 T^-T for the
+  // tail's trailing triangle T: computed blocked (a triangular inverse, then a symmetric
+  // product), the same equations evaluated in cache-sized blocks.
+  const Eigen::MatrixXd T = R.tailBlock().block(off, off, m, m).triangularView<Eigen::Upper>();
+  Eigen::MatrixXd Tinv = Eigen::MatrixXd::Identity(m, m);
+  T.triangularView<Eigen::Upper>().solveInPlace(Tinv);
+  Eigen::MatrixXd S = Eigen::MatrixXd::Zero(m, m);
+  S.selfadjointView<Eigen::Lower>().rankUpdate(Tinv);
+  S.triangularView<Eigen::StrictlyUpper>() = S.transpose();
   return S;
 }
 

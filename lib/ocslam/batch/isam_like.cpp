@@ -15,6 +15,7 @@
 #include "ocslam/batch/covariance_recovery.h"
 #include "ocslam/batch/factors.h"
 #include "ocslam/batch/map_continuation.h"
+#include "ocslam/batch/normal_equations.h"
 #include "ocslam/batch/sparse_sqrt_information.h"
 #include "ocslam/core/angles.h"
 
@@ -66,7 +67,8 @@ struct IsamLike::Graph {
   std::vector<Factor> factors;
   std::vector<int> tail_vars;  ///< variables whose columns are in R's tail
   SqrtInformation R;
-  Eigen::VectorXd delta;  ///< per column of R: estimate = lin [+] delta
+  NormalEquations normal;  ///< the batch steps' J^T J and its Cholesky factor
+  Eigen::VectorXd delta;   ///< per column of R: estimate = lin [+] delta
   bool first_fixed = false;
   batch::MeasurementKind kind = batch::MeasurementKind::kRangeBearing;
   double stiff_sigma = 1e-6;
@@ -91,8 +93,13 @@ struct IsamLike::Graph {
     std::copy(x, x + dim, lin.data() + var.offset);
     if (!constant) {
       var.col = R.addColumns(dim);
-      delta.conservativeResize(R.size());
-      delta.tail(dim).setZero();
+      if (delta.size() < R.size()) {  // geometric growth, as R's own d
+        Eigen::VectorXd grown =
+            Eigen::VectorXd::Zero(std::max<Eigen::Index>(R.size(), 2 * delta.size()));
+        grown.head(var.col) = delta.head(var.col);
+        delta.swap(grown);
+      }
+      delta.segment(var.col, dim).setZero();
       tail_vars.push_back(v);
     }
     vars.push_back(var);
@@ -183,6 +190,19 @@ struct IsamLike::Graph {
     }
   }
 
+  /// Variable v takes the estimate x (the state's, which the Kalman form of the same rows keeps
+  /// equal to R's solution): storage = x, delta = x [-] lin, so that the next row is
+  /// linearised at x and enters R relative to it.
+  void setEstimate(int v, const double* x) {
+    const Var& var = vars[v];
+    double* value = storage.data() + var.offset;
+    std::copy(x, x + var.dim, value);
+    if (var.col < 0) return;
+    const double* l = lin.data() + var.offset;
+    for (int c = 0; c < var.dim; ++c) delta(var.col + c) = x[c] - l[c];
+    if (var.dim == 3) delta(var.col + 2) = core::wrapAngle(x[2] - l[2]);
+  }
+
   /// estimate of variable v = lin [+] delta (the pose manifold's Plus, heading wrapped).
   void applyDelta(int v) {
     const Var& var = vars[v];
@@ -208,6 +228,7 @@ struct IsamLike::Graph {
 IsamLike::IsamLike(EstimatorOptions options, IsamLikeOptions isam)
     : Estimator(options), isam_(isam) {
   if (isam_.batch_every < 1) throw std::invalid_argument("isam-like: batch_every < 1");
+  if (isam_.max_period < 1) throw std::invalid_argument("isam-like: max_period < 1");
   if (isam_.gauss_newton_iterations < 1)
     throw std::invalid_argument("isam-like: gauss_newton_iterations < 1");
   if (!(isam_.step_tolerance > 0.0)) throw std::invalid_argument("isam-like: step_tolerance <= 0");
@@ -223,6 +244,8 @@ void IsamLike::reset(const core::Recording& recording) {
   Estimator::reset(recording);
   isam_counters_ = IsamLikeCounters{};
   stopped_ = false;
+  counted_steps_ = 0;
+  informative_ = false;
   graph_ = std::make_unique<Graph>();
   Graph& g = *graph_;
   g.kind = batch::measurementKind(recording);  // throws for bearing-only and other models
@@ -273,6 +296,8 @@ void IsamLike::propagate(const ControlVec& o, const ControlCov& Q, double dt) {
   // The new pose enters at the end of the ordering, at the motion model's prediction, where
   // the odometry residual is zero: the solution of every older variable is unchanged.
   const int vi = g.pose_var.back();
+  const double xp[3] = {x_prev(0), x_prev(1), x_prev(2)};
+  g.setEstimate(vi, xp);
   const double xn[3] = {x_new(0), x_new(1), x_new(2)};
   const int vj = g.addVariable(xn, 3, false);
   auto* factor =
@@ -292,7 +317,9 @@ void IsamLike::propagate(const ControlVec& o, const ControlCov& Q, double dt) {
   g.eliminate(g.factors[f], l);
   isam_counters_.givens_rows += 3;
   g.R.solveLast(3, &g.delta);
+  ++isam_counters_.back_substitutions;
   g.applyDelta(vj);
+  isam_counters_.max_tail = std::max(isam_counters_.max_tail, g.R.tailSize());
   ++step_;
   ++counters_.propagations;
 
@@ -316,7 +343,11 @@ void IsamLike::propagate(const ControlVec& o, const ControlCov& Q, double dt) {
   const double* x = g.newestPose();
   state_.setRobot(core::Pose2(x[0], x[1], x[2]));
 
-  const bool periodic = step_ % isam_.batch_every == 0;
+  if (!isam_.count_informative_steps || informative_) ++counted_steps_;
+  informative_ = false;
+  isam_counters_.max_nonzeros = std::max(isam_counters_.max_nonzeros, g.R.nonZeros());
+  const bool periodic = counted_steps_ >= isam_.batch_every ||
+                        step_ - isam_counters_.last_batch_step >= isam_.max_period;
   const long long at_factorization = g.R.tailNonZerosAtFactorization();
   const long long tail = static_cast<long long>(g.R.tailSize()) * (g.R.tailSize() + 1) / 2;
   const bool fill =
@@ -324,6 +355,8 @@ void IsamLike::propagate(const ControlVec& o, const ControlCov& Q, double dt) {
       static_cast<double>(tail) > isam_.fill_factor * static_cast<double>(at_factorization);
   if (periodic || fill) {
     if (!periodic) ++isam_counters_.fill_batch_steps;
+    counted_steps_ = 0;
+    isam_counters_.last_batch_step = step_;
     batchStep();
   }
 }
@@ -359,7 +392,11 @@ ObservationOutcome IsamLike::observe(const core::Observation& obs) {
     vl = g.addVariable(p_L.data(), 2, false);
   } else {
     vl = g.landmark_var[slot];
+    const Eigen::Vector2d p_L = state_.landmark(slot);
+    g.setEstimate(vl, p_L.data());
   }
+  const double xr[3] = {x_R(0), x_R(1), x_R(2)};
+  g.setEstimate(vr, xr);
   Graph::Linearization l;
   if (!g.linearize(cost, vr, vl, &l)) {
     delete cost;
@@ -402,6 +439,7 @@ ObservationOutcome IsamLike::observe(const core::Observation& obs) {
   }
   g.eliminate(g.factors[g.addFactor(cost, vr, vl)], l);
   isam_counters_.givens_rows += 2;
+  informative_ = true;
 
   if (init) {
     const auto it = g.known_landmarks->find(obs.landmark_id);
@@ -428,29 +466,15 @@ ObservationOutcome IsamLike::observe(const core::Observation& obs) {
       isam_counters_.givens_rows += 2;
     }
   }
-  solveTail();
+  // No back substitution: the state's mean, updated by the Kalman form of the same rows above,
+  // is R's solution for the newest pose and the landmarks (to rounding); the older poses since
+  // the last batch step are solved only at the next one.
   if (init) {
     ++counters_.initializations;
     return ObservationOutcome::kInitialized;
   }
   ++counters_.updates;
   return ObservationOutcome::kUpdated;
-}
-
-void IsamLike::solveTail() {
-  // Back substitution over R's tail: the newest pose and every landmark (all of them are
-  // there), exact since no row added since the last batch step reaches the head.
-  Graph& g = *graph_;
-  g.R.solveTail(&g.delta);
-  ++isam_counters_.back_substitutions;
-  for (int v : g.tail_vars) g.applyDelta(v);
-  const double* x = g.newestPose();
-  state_.setRobot(core::Pose2(x[0], x[1], x[2]));
-  for (int s = 0; s < state_.landmarkCount(); ++s)
-    state_.mean().segment<2>(SlamState::index(s)) =
-        Eigen::Map<const Eigen::Vector2d>(g.value(g.landmark_var[s]));
-  isam_counters_.max_tail = std::max(isam_counters_.max_tail, g.R.tailSize());
-  isam_counters_.max_nonzeros = std::max(isam_counters_.max_nonzeros, g.R.nonZeros());
 }
 
 void IsamLike::batchStep() {
@@ -552,50 +576,182 @@ bool IsamLike::gaussNewton() {
   int rows = 0;
   for (const auto& f : g.factors) rows += f.rows;
 
+  // The normal equations' pattern (once per ordering: the gradient J^T b of every iteration)
+  // and, for the Cholesky, CHOLMOD's symbolic analysis, reused by every factorisation of this
+  // batch step.
+  bool cholesky = useCholesky();
+  {
+    std::vector<int> block_col, block_dim, block_at(g.vars.size(), -1);
+    for (int k = 0; k < nblocks; ++k) {
+      const int v = free_vars[order[k]];
+      block_at[v] = k;
+      block_col.push_back(g.vars[v].col);
+      block_dim.push_back(g.vars[v].dim);
+    }
+    std::vector<std::pair<int, int>> factor_blocks(g.factors.size());
+    for (std::size_t f = 0; f < g.factors.size(); ++f) {
+      const auto& fa = g.factors[f];
+      factor_blocks[f] = {block_at[fa.vars[0]], fa.nvars > 1 ? block_at[fa.vars[1]] : -1};
+    }
+    if (!g.normal.setPattern(block_col, block_dim, factor_blocks, cholesky)) cholesky = false;
+  }
+
   const std::vector<double> before = g.storage;
   std::vector<Eigen::Triplet<double>> triplets;
-  triplets.reserve(static_cast<std::size_t>(rows) * 6);
-  Eigen::VectorXd b(rows);
+  Eigen::VectorXd b(rows), step;
   Eigen::SparseMatrix<double> J(rows, ncols);
   Graph::Linearization l;
-  double previous_cost = std::numeric_limits<double>::infinity();
-  double last_step = std::numeric_limits<double>::infinity();
-  bool converged = false;
-  g.stiff_sigma = isam_.lateral_sigma;
-  for (int it = 0; it < isam_.gauss_newton_iterations + 1; ++it) {
-    // Relinearise every factor at the current estimate: the whitened J and b = -r.
-    double cost = 0.0;
-    const bool finite = g.linearizeAll(&triplets, &b, &cost, &l);
-    // Diverging: the cost rose by more than rounding. Stalled: the last step was small and the
-    // cost no longer falls, i.e. the iteration reached its rounding floor (about 1e-9 m here,
-    // from the stiff lateral sigma): this linearisation is the converged one.
-    if (!finite || !(cost <= previous_cost * (1.0 + 1e-6))) break;
-    const bool stalled = last_step <= isam_.stall_step && cost >= previous_cost * (1.0 - 1e-14);
-    previous_cost = cost;
-    J.setFromTriplets(triplets.begin(), triplets.end());
-    if (!factorize(J, b, tail_start)) break;
+  // Every factor linearised at the current estimate: the gradient g = J^T b (b = -r) always;
+  // with `factor`, also H = J^T J (Cholesky) or J itself (QR). Returns false if not finite.
+  auto linearize = [&](double* cost, bool factor) {
+    const bool qr = factor && !cholesky;
+    g.normal.clear(!factor || qr);
+    if (qr) triplets.clear();
+    *cost = 0.0;
+    bool finite = true;
+    int row = 0;
+    for (std::size_t f = 0; f < g.factors.size(); ++f) {
+      const auto& fa = g.factors[f];
+      finite = g.linearize(fa.cost, fa.vars[0], fa.nvars > 1 ? fa.vars[1] : -1, &l) && finite;
+      double rhs[3];
+      for (int i = 0; i < fa.rows; ++i) {
+        rhs[i] = -l.r[i];
+        *cost += 0.5 * l.r[i] * l.r[i];
+      }
+      g.normal.addFactor(static_cast<int>(f), fa.rows, l.J[0].data(), l.J[1].data(), rhs,
+                         !factor || qr);
+      if (qr) {
+        for (int i = 0; i < fa.rows; ++i) {
+          b(row + i) = rhs[i];
+          for (int k = 0; k < fa.nvars; ++k) {
+            const Graph::Var& var = g.vars[fa.vars[k]];
+            if (var.col < 0) continue;
+            for (int c = 0; c < var.dim; ++c)
+              triplets.emplace_back(row + i, var.col + c, l.J[k][i * var.dim + c]);
+          }
+        }
+        row += fa.rows;
+      }
+    }
+    return finite;
+  };
+  // A Gauss-Newton step from a new factorisation at the current estimate (lin := estimate,
+  // delta := step), Cholesky of H or QR of J. False if not finite or not factorisable.
+  auto factorAndSolve = [&](double* cost) {
     std::copy(g.storage.begin(), g.storage.end(), g.lin.begin());
+    if (!linearize(cost, true)) return false;
+    if (cholesky) {
+      ++isam_counters_.cholesky_factorizations;
+      if (g.normal.factorize()) {
+        g.normal.solve(&g.delta);
+        return g.delta.allFinite();
+      }
+      // Not positive definite in floating point (a stiff direction squared past rounding):
+      // this batch step continues with the QR of J.
+      --isam_counters_.cholesky_factorizations;
+      cholesky = false;
+      if (!linearize(cost, true)) return false;
+    }
+    J.setFromTriplets(triplets.begin(), triplets.end());
+    if (!g.R.factorize(J, b, tail_start)) return false;
     g.delta.setZero(ncols);
     g.R.solveAll(&g.delta);
-    if (!g.delta.allFinite()) {
-      break;
+    return g.delta.allFinite();
+  };
+  // The factor as R (lin its linearisation point), with d set so that R's solution is the
+  // estimate lin [+] delta.
+  auto keepFactor = [&]() {
+    if (cholesky && !g.normal.exportFactor(tail_start, &g.R)) return false;
+    g.R.setSolution(g.delta);
+    return true;
+  };
+
+  double previous_cost = std::numeric_limits<double>::infinity();
+  double last_step = std::numeric_limits<double>::infinity();
+  bool converged = false, factorized = false;
+  int floor_count = 0;
+  std::vector<double> prev_storage, step_storage;  // the estimate before and after the last step
+  g.stiff_sigma = isam_.lateral_sigma;
+  for (int it = 0; it < isam_.gauss_newton_iterations + 1; ++it) {
+    // Relinearise every factor at the current estimate. While the steps are large, factorise
+    // anew (Gauss-Newton); once the last step was at most relinearize_step, the factor of the
+    // last linearisation serves for the step (a chord iteration: the new gradient, the last
+    // factor), so the iteration still converges to J^T r = 0, the batch MAP of the prefix.
+    double cost = 0.0;
+    const bool chord = factorized && last_step <= isam_.relinearize_step;
+    if (chord) {
+      if (!linearize(&cost, false)) break;
+      if (cholesky) {
+        g.normal.solve(&step);
+      } else {
+        g.R.solveNormal(g.normal.gradient(), &step);
+      }
+      if (!step.allFinite()) break;
+      ++isam_counters_.chord_iterations;
+    } else {
+      if (!factorAndSolve(&cost)) break;
+      factorized = true;
     }
+    // Diverging: the cost rose by more than rounding (1e-6 relative). The last step is then halved
+    // until the cost falls (at most backtracking_halvings times; a step too long for the
+    // linearisation, e.g. after a long drift), and the iteration restarts there with a new
+    // factorisation.
+    if (!(cost <= previous_cost * (1.0 + 1e-6))) {
+      bool better = false;
+      double alpha = 1.0;
+      for (int h = 0; h < isam_.backtracking_halvings && !better; ++h) {
+        alpha *= 0.5;
+        for (std::size_t i = 0; i < g.storage.size(); ++i)
+          g.storage[i] = prev_storage[i] + alpha * (step_storage[i] - prev_storage[i]);
+        for (int v : g.pose_var) {
+          double* x = g.value(v);
+          const double* p0 = prev_storage.data() + g.vars[v].offset;
+          const double* p1 = step_storage.data() + g.vars[v].offset;
+          x[2] = core::wrapAngle(p0[2] + alpha * core::wrapAngle(p1[2] - p0[2]));
+        }
+        cost = g.cost();
+        better = cost <= previous_cost * (1.0 + 1e-6);
+      }
+      if (!better) break;
+      ++isam_counters_.backtracks;
+      previous_cost = cost;
+      last_step = std::numeric_limits<double>::infinity();
+      continue;
+    }
+    // Stalled: the last step was small and the cost no longer falls, i.e. the iteration reached
+    // its rounding floor (about 1e-9 m here, from the stiff lateral sigma): this linearisation
+    // is the converged one.
+    const bool stalled = last_step <= isam_.stall_step && cost >= previous_cost * (1.0 - 1e-14);
+    const double cost_change = std::abs(previous_cost - cost);
+    previous_cost = cost;
     ++isam_counters_.gauss_newton_iterations;
     // Gauss-Newton contracts linearly near the optimum: with rho = |step| / |previous step|
-    // < 1, the estimate lin [+] delta lies about rho / (1 - rho) |step| from the optimum
-    // (docs/estimators.md, "Incremental smoothing (isam-like)"). Once that is below
-    // `accuracy` this linearisation is kept: no further QR just to confirm it.
-    const double step = g.delta.lpNorm<Eigen::Infinity>();
-    const double rho = step / last_step;
+    // < 1, the estimate lies about rho / (1 - rho) |step| from the optimum (docs/estimators.md,
+    // "Incremental smoothing (isam-like)"). Once that is below `accuracy` the iteration stops.
+    const double step_norm =
+        chord ? step.lpNorm<Eigen::Infinity>() : g.delta.lpNorm<Eigen::Infinity>();
+    if (chord) g.delta += step;
+    const double rho = step_norm / last_step;
     const bool accurate =
-        std::isfinite(last_step) && rho < 1.0 && rho / (1.0 - rho) * step <= isam_.accuracy;
-    if (stalled || accurate || step <= isam_.step_tolerance) {
-      converged = true;  // R, d and lin are this linearisation's; estimate = lin [+] delta
+        std::isfinite(last_step) && rho < 1.0 && rho / (1.0 - rho) * step_norm <= isam_.accuracy;
+    // At the noise floor: the steps no longer contract (rho >= 1/2) and the cost changes by at
+    // most cost_floor relative, twice in a row. The solve's rounding (the stiff lateral sigma
+    // over a long chain of poses) then dominates the step: further iterations only wander.
+    floor_count = std::isfinite(last_step) && !(rho < 0.5) &&
+                          cost_change <= isam_.cost_floor * std::max(cost, 1e-300)
+                      ? floor_count + 1
+                      : 0;
+    const bool at_floor = floor_count >= 2;
+    if (at_floor) ++isam_counters_.floor_stops;
+    if (stalled || accurate || at_floor || step_norm <= isam_.step_tolerance) {
+      converged = keepFactor();
       break;
     }
-    last_step = step;
+    last_step = step_norm;
     if (it == isam_.gauss_newton_iterations) break;
+    prev_storage = g.storage;
     for (std::size_t v = 0; v < g.vars.size(); ++v) g.applyDelta(static_cast<int>(v));
+    step_storage = g.storage;
   }
   if (converged) {
     for (std::size_t v = 0; v < g.vars.size(); ++v) g.applyDelta(static_cast<int>(v));
@@ -622,15 +778,16 @@ bool IsamLike::gaussNewton() {
   g.stiff_sigma = isam_.lateral_sigma;
   // R at Ceres' solution (one linearisation).
   double cost = 0.0;
-  const bool finite = g.linearizeAll(&triplets, &b, &cost, &l);
-  J.setFromTriplets(triplets.begin(), triplets.end());
-  if (!finite || !factorize(J, b, tail_start)) {
+  bool kept = factorAndSolve(&cost);
+  if (kept) {
+    g.delta.setZero(ncols);  // Ceres' optimum is the linearisation point
+    kept = keepFactor();
+  }
+  if (!kept) {
     stopped_ = true;
     state_.setRobot(core::Pose2::Constant(std::numeric_limits<double>::quiet_NaN()));
     return false;
   }
-  std::copy(g.storage.begin(), g.storage.end(), g.lin.begin());
-  g.delta.setZero(ncols);  // Ceres' optimum is the linearisation point
   return summary.termination_type == ceres::CONVERGENCE;
 }
 
@@ -639,6 +796,9 @@ std::vector<std::pair<std::string, double>> IsamLike::workCounters() const {
   return {{"batch_steps", c.batch_steps},
           {"fill_batch_steps", c.fill_batch_steps},
           {"gauss_newton_iterations", c.gauss_newton_iterations},
+          {"chord_iterations", c.chord_iterations},
+          {"backtracks", c.backtracks},
+          {"floor_stops", c.floor_stops},
           {"cholesky_factorizations", c.cholesky_factorizations},
           {"ceres_fallbacks", c.ceres_fallbacks},
           {"unconverged_solves", c.unconverged_solves},
@@ -651,15 +811,20 @@ std::vector<std::pair<std::string, double>> IsamLike::workCounters() const {
           {"covariance_cpu_s", c.covariance_cpu_s}};
 }
 
-bool IsamLike::factorize(const Eigen::SparseMatrix<double>& J, const Eigen::VectorXd& b,
-                         int tail_start) {
-  // The stiff lateral sigma (1e-6 m) makes J^T J's condition number ~1e20: QR of J then. With
-  // no stiff direction J^T J is well conditioned and its Cholesky much cheaper.
-  if (isam_.factorization == IsamFactorization::kAuto && !graph_->any_degenerate) {
-    ++isam_counters_.cholesky_factorizations;
-    return graph_->R.factorizeNormal(J, b, tail_start);
+bool IsamLike::useCholesky() const {
+  switch (isam_.factorization) {
+    case IsamFactorization::kQr:
+      return false;
+    case IsamFactorization::kCholesky:
+      // Even with the stiff lateral sigma (docs/estimators.md): the estimate still converges
+      // to the batch MAP, but the factor's rounding (eps cond(J)^2) reaches the marginals.
+      return true;
+    case IsamFactorization::kAuto:
+    default:
+      // The stiff lateral sigma (1e-6 m) makes J^T J's condition number ~1e20: QR of J then.
+      // With no stiff direction J^T J is well conditioned and its Cholesky much cheaper.
+      return !graph_->any_degenerate;
   }
-  return graph_->R.factorize(J, b, tail_start);
 }
 
 Eigen::Matrix3d IsamLike::newestPoseMarginalFromFactor() const {

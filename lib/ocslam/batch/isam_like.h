@@ -33,12 +33,23 @@ namespace ocslam::batch {
 
 /// How a batch step factorises the relinearised J (batch/sparse_sqrt_information.h).
 enum class IsamFactorization {
-  kAuto,  ///< Cholesky of J^T J when no odometry factor has a stiff direction, else QR of J
-  kQr,    ///< always the QR of J
+  kAuto,      ///< Cholesky of J^T J when no odometry factor has a stiff direction, else QR of J
+  kQr,        ///< always the QR of J
+  kCholesky,  ///< always the Cholesky of J^T J (QR only where it is not PD): faster, but with a
+              ///< stiff direction its rounding reaches the marginals (docs/estimators.md)
 };
 
 struct IsamLikeOptions {
-  int batch_every = 100;  ///< N: batch step period in steps (iSAM: 100)
+  /// N: batch step period in steps (iSAM: 100); with count_informative_steps only the steps
+  /// that add a measurement row count towards it.
+  int batch_every = 100;
+  /// Odometry-only steps add rows exact at their linearisation point (the new pose sits at the
+  /// prediction) and move no estimate, so they make no row staler: they do not count towards
+  /// batch_every (docs/estimators.md, "Incremental smoothing (isam-like)").
+  bool count_informative_steps = true;
+  /// A batch step at the latest this many steps after the last one, whatever the count: it
+  /// bounds R's dense tail (2M + 3 + 3 max_period columns) and its memory.
+  int max_period = 1000;
   /// Batch step also when the tail of R (batch/sparse_sqrt_information.h) has more than
   /// fill_factor times the non-zeros it had after the last batch step (<= 0: never).
   double fill_factor = 0.0;
@@ -51,6 +62,17 @@ struct IsamLikeOptions {
   /// ... or when the distance to the optimum estimated from the contraction of two successive
   /// steps, rho / (1 - rho) |step| (m, rad), is at most `accuracy` (0: never by this rule).
   double accuracy = 1e-7;
+  /// Chord iterations: once a Gauss-Newton step is at most this (m, rad), the following
+  /// iterations of the batch step reuse its factor with each new gradient instead of
+  /// refactorising (0: always refactorise). The estimate still converges to the batch MAP; the
+  /// factor kept (and the marginals recovered from it) is the one of that linearisation.
+  double relinearize_step = 1e-3;
+  /// Gauss-Newton also stops when two successive steps do not contract (rho >= 1/2) and each
+  /// changes the cost by at most this relative amount: the floor of the solve's rounding
+  /// (0: never by this rule).
+  double cost_floor = 1e-12;
+  /// A step that raises the cost is halved up to this many times before Ceres takes over.
+  int backtracking_halvings = 8;
   int full_iterations = 50;  ///< Ceres fallback: iterations per continuation stage
   /// Stiff sigma of the direction a rank-2 odometry covariance cannot move (batch/map_problem.h).
   double lateral_sigma = 1e-6;
@@ -66,18 +88,22 @@ struct IsamLikeCounters {
   int batch_steps = 0;
   int fill_batch_steps = 0;  ///< of which triggered by fill, not by the period
   int gauss_newton_iterations = 0;
-  int cholesky_factorizations = 0;  ///< batch-step factorisations by Cholesky of J^T J (not QR)
-  int ceres_fallbacks = 0;          ///< batch steps whose Gauss-Newton failed: solved by Ceres
-  int unconverged_solves = 0;       ///< batch steps that did not converge even so
-  int covariance_failures = 0;      ///< batch steps whose recovered marginal was not finite
-  int skipped_solves = 0;           ///< batch steps skipped: the estimate was not finite
-  long long givens_rows = 0;        ///< rows eliminated into R incrementally
-  long long back_substitutions = 0;
-  int max_tail = 0;                 ///< largest tail of R (columns)
-  long long max_nonzeros = 0;       ///< largest non-zero count of R
-  double batch_cpu_s = 0;           ///< batch steps: relinearise, reorder, factorise, iterate
-  double covariance_cpu_s = 0;      ///< covariance recovery at the batch steps
-  std::vector<int> batch_steps_at;  ///< the step (pose index) of every batch step
+  int chord_iterations = 0;          ///< of which reused the last factor (relinearize_step)
+  int backtracks = 0;                ///< steps halved because the cost rose (backtracking_halvings)
+  int floor_stops = 0;               ///< batch steps stopped at the noise floor (cost_floor)
+  int cholesky_factorizations = 0;   ///< batch-step factorisations by Cholesky of J^T J (not QR)
+  int ceres_fallbacks = 0;           ///< batch steps whose Gauss-Newton failed: solved by Ceres
+  int unconverged_solves = 0;        ///< batch steps that did not converge even so
+  int covariance_failures = 0;       ///< batch steps whose recovered marginal was not finite
+  int skipped_solves = 0;            ///< batch steps skipped: the estimate was not finite
+  long long givens_rows = 0;         ///< rows eliminated into R incrementally
+  long long back_substitutions = 0;  ///< of the newest pose, after each propagation
+  int max_tail = 0;                  ///< largest tail of R (columns)
+  long long max_nonzeros = 0;        ///< largest non-zero count of R
+  double batch_cpu_s = 0;            ///< batch steps: relinearise, reorder, factorise, iterate
+  double covariance_cpu_s = 0;       ///< covariance recovery at the batch steps
+  std::vector<int> batch_steps_at;   ///< the step (pose index) of every batch step
+  int last_batch_step = 0;           ///< the step of the last batch step (0: none yet)
 };
 
 class IsamLike final : public estimators::Estimator {
@@ -103,18 +129,18 @@ class IsamLike final : public estimators::Estimator {
 
  private:
   struct Graph;  // the factors, the variables and R (isam_like.cpp)
-  void addRows(int factor);
-  void solveTail();
   void batchStep();
   bool gaussNewton();
-  /// Factorises the relinearised J into R by the configured method (IsamFactorization).
-  bool factorize(const Eigen::SparseMatrix<double>& J, const Eigen::VectorXd& b, int tail_start);
+  /// Whether batch steps factorise by Cholesky of J^T J (IsamFactorization).
+  bool useCholesky() const;
   void recoverCovariance();
 
   IsamLikeOptions isam_;
   IsamLikeCounters isam_counters_;
   std::unique_ptr<Graph> graph_;
   bool stopped_ = false;        ///< the estimate stopped being finite: nothing is solved
+  int counted_steps_ = 0;       ///< steps counted towards batch_every since the last batch step
+  bool informative_ = false;    ///< the current step has added a measurement row
   Eigen::MatrixXd PHt_buffer_;  ///< the covariance update's reused n x 2 workspace: P H^T
 };
 

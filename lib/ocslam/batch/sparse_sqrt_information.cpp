@@ -19,7 +19,7 @@ void SqrtInformation::clear() {
 
 void SqrtInformation::reserveTail(int t) {
   if (T_.rows() >= t) return;
-  const int cap = std::max<int>(t, std::max<int>(16, 2 * static_cast<int>(T_.rows())));
+  const int cap = std::max<int>(t, std::max<int>(16, 3 * static_cast<int>(T_.rows()) / 2));
   RowMajorMatrix grown = RowMajorMatrix::Zero(cap, cap);
   const int used = tailSize();
   grown.topLeftCorner(used, used) = T_.topLeftCorner(used, used);
@@ -152,35 +152,53 @@ bool SqrtInformation::factorizeNormal(const Eigen::SparseMatrix<double>& J,
     const Long* perm = static_cast<const Long*>(L->Perm);
     for (int j = 0; ok && perm != nullptr && j < n; ++j) ok = perm[j] == j;
   }
-  if (ok) {
-    // Column j of L (diagonal first, as CHOLMOD stores it) is row j of R = L^T.
-    const Long* Lp = static_cast<const Long*>(L->p);
-    const Long* Li = static_cast<const Long*>(L->i);
-    const double* Lx = static_cast<const double*>(L->x);
-    startFactor(n, tail_start);
-    head_entries_.clear();
-    for (int j = 0; ok && j < n_; ++j) {
-      ok = Lp[j + 1] > Lp[j] && Li[Lp[j]] == j && Lx[Lp[j]] > 0.0;
-      if (!ok) break;
-      y(j) /= Lx[Lp[j]];  // d = L^-1 J^T b, column by column
-      for (Long k = Lp[j] + 1; k < Lp[j + 1]; ++k) y(Li[k]) -= Lx[k] * y(j);
-      for (Long k = Lp[j]; k < Lp[j + 1]; ++k) {
-        const int i = static_cast<int>(Li[k]);
-        if (j < tail_start_) {
-          head_entries_.emplace_back(j, i, Lx[k]);
-        } else {
-          T_(j - tail_start_, i - tail_start_) = Lx[k];
-          ++tail_nnz_at_factorization_;
-        }
-      }
-    }
-    head_.resize(tail_start_, n_);
-    head_.setFromTriplets(head_entries_.begin(), head_entries_.end());
-    d_ = y;
-    ok = ok && d_.allFinite();
-  }
+  if (ok)
+    ok = setFromCholesky(n, tail_start, static_cast<const Long*>(L->p),
+                         static_cast<const Long*>(L->i), static_cast<const double*>(L->x), y);
   cholmod_l_free_factor(&L, &cc);
   cholmod_l_finish(&cc);
+  if (!ok) clear();
+  return ok;
+}
+
+bool SqrtInformation::setFromCholesky(int n, int tail_start, const long* Lp, const long* Li,
+                                      const double* Lx, const Eigen::VectorXd& g) {
+  if (tail_start < 0 || tail_start > n || g.size() != n)
+    throw std::invalid_argument("SqrtInformation::setFromCholesky: inconsistent sizes");
+  Eigen::VectorXd y = g;
+  startFactor(n, tail_start);
+  // Column j of L is row j of R: the head's rows are L's first columns as they stand
+  // (compressed rows), the tail's are copied into the dense triangle.
+  const long head_nnz = Lp[tail_start_] - Lp[0];
+  head_.resize(tail_start_, n_);
+  head_.resizeNonZeros(head_nnz);
+  int* outer = head_.outerIndexPtr();
+  int* inner = head_.innerIndexPtr();
+  double* values = head_.valuePtr();
+  bool ok = true;
+  for (int j = 0; ok && j < n_; ++j) {
+    ok = Lp[j + 1] > Lp[j] && Li[Lp[j]] == j && Lx[Lp[j]] > 0.0;
+    if (!ok) break;
+    y(j) /= Lx[Lp[j]];  // d = L^-1 J^T b, column by column
+    for (long k = Lp[j] + 1; k < Lp[j + 1]; ++k) y(Li[k]) -= Lx[k] * y(j);
+    if (j < tail_start_) {
+      outer[j] = static_cast<int>(Lp[j] - Lp[0]);
+      for (long k = Lp[j]; k < Lp[j + 1]; ++k) {
+        inner[k - Lp[0]] = static_cast<int>(Li[k]);
+        values[k - Lp[0]] = Lx[k];
+      }
+    } else {
+      for (long k = Lp[j]; k < Lp[j + 1]; ++k) {
+        T_(j - tail_start_, Li[k] - tail_start_) = Lx[k];
+        ++tail_nnz_at_factorization_;
+      }
+    }
+  }
+  outer[tail_start_] = static_cast<int>(head_nnz);
+  if (ok) {
+    d_ = y;
+    ok = d_.allFinite();
+  }
   if (!ok) clear();
   return ok;
 }
@@ -192,8 +210,12 @@ int SqrtInformation::addColumns(int count) {
   T_.block(0, t, t + count, count).setZero();
   T_.block(t, 0, count, t + count).setZero();
   n_ += count;
-  d_.conservativeResize(n_);
-  d_.tail(count).setZero();
+  if (d_.size() < n_) {  // geometric growth: a step's new columns cost O(1), not O(n)
+    Eigen::VectorXd grown = Eigen::VectorXd::Zero(std::max<Eigen::Index>(n_, 2 * d_.size()));
+    grown.head(first) = d_.head(first);
+    d_.swap(grown);
+  }
+  d_.segment(first, count).setZero();
   return first;
 }
 
@@ -223,7 +245,7 @@ void SqrtInformation::addRow(const int* cols, const double* values, int count, d
       return;
     }
     // Givens rotation zeroing w[k] against R(k, k): [c s; -s c] on (row k, new row).
-    const double h = std::hypot(a, b);
+    const double h = std::sqrt(a * a + b * b);  // whitened entries: no overflow
     const double c = a / h, s = b / h;
     for (int j = k; j < t; ++j) {
       const double rj = r[j], wj = w[j];
@@ -240,7 +262,7 @@ void SqrtInformation::addRow(const int* cols, const double* values, int count, d
 void SqrtInformation::solveTail(Eigen::VectorXd* delta) const { solveLast(tailSize(), delta); }
 
 void SqrtInformation::solveLast(int count, Eigen::VectorXd* delta) const {
-  if (delta->size() != n_) delta->conservativeResize(n_);
+  if (delta->size() < n_) delta->conservativeResize(n_);
   const int t = tailSize();
   if (count > t) throw std::logic_error("SqrtInformation::solveLast: more than the tail");
   double* x = delta->data() + tail_start_;
@@ -265,6 +287,64 @@ void SqrtInformation::solveAll(Eigen::VectorXd* delta) const {
         s -= it.value() * x[it.col()];
     }
     x[i] = s / diag;
+  }
+}
+
+void SqrtInformation::solveNormal(const Eigen::VectorXd& g, Eigen::VectorXd* x) const {
+  if (g.size() != n_) throw std::invalid_argument("SqrtInformation::solveNormal: size");
+  // R^T y = g row by row of R (row k of R is column k of R^T): y_k, then g_j -= R_kj y_k.
+  Eigen::VectorXd y = g;
+  for (int k = 0; k < tail_start_; ++k) {
+    double diag = 0.0;
+    for (Eigen::SparseMatrix<double, Eigen::RowMajor>::InnerIterator it(head_, k); it; ++it)
+      if (it.col() == k) diag = it.value();
+    const double yk = y(k) / diag;
+    y(k) = yk;
+    for (Eigen::SparseMatrix<double, Eigen::RowMajor>::InnerIterator it(head_, k); it; ++it)
+      if (it.col() > k) y(it.col()) -= it.value() * yk;
+  }
+  const int t = tailSize();
+  double* yt = y.data() + tail_start_;
+  for (int k = 0; k < t; ++k) {
+    const double* r = T_.data() + static_cast<Eigen::Index>(k) * T_.cols();
+    const double yk = yt[k] / r[k];
+    yt[k] = yk;
+    for (int j = k + 1; j < t; ++j) yt[j] -= r[j] * yk;
+  }
+  // Then R x = y: the ordinary back substitution with y as the right-hand side.
+  x->resize(n_);
+  for (int i = t - 1; i >= 0; --i) {
+    const double* r = T_.data() + static_cast<Eigen::Index>(i) * T_.cols();
+    double s = yt[i];
+    for (int j = i + 1; j < t; ++j) s -= r[j] * (*x)(tail_start_ + j);
+    (*x)(tail_start_ + i) = s / r[i];
+  }
+  for (int i = tail_start_ - 1; i >= 0; --i) {
+    double s = y(i), diag = 0.0;
+    for (Eigen::SparseMatrix<double, Eigen::RowMajor>::InnerIterator it(head_, i); it; ++it) {
+      if (it.col() == i)
+        diag = it.value();
+      else
+        s -= it.value() * (*x)(it.col());
+    }
+    (*x)(i) = s / diag;
+  }
+}
+
+void SqrtInformation::setSolution(const Eigen::VectorXd& delta) {
+  if (delta.size() < n_) throw std::invalid_argument("SqrtInformation::setSolution: size");
+  for (int i = 0; i < tail_start_; ++i) {
+    double s = 0.0;
+    for (Eigen::SparseMatrix<double, Eigen::RowMajor>::InnerIterator it(head_, i); it; ++it)
+      s += it.value() * delta(it.col());
+    d_(i) = s;
+  }
+  const int t = tailSize();
+  for (int i = 0; i < t; ++i) {
+    const double* r = T_.data() + static_cast<Eigen::Index>(i) * T_.cols();
+    double s = 0.0;
+    for (int j = i; j < t; ++j) s += r[j] * delta(tail_start_ + j);
+    d_(tail_start_ + i) = s;
   }
 }
 

@@ -32,6 +32,13 @@ class SqrtInformation {
   bool factorizeNormal(const Eigen::SparseMatrix<double>& J, const Eigen::VectorXd& b,
                        int tail_start);
 
+  /// Loads R = L^T and d from the lower-triangular Cholesky factor L L^T = J^T J in compressed
+  /// columns, the diagonal first in each (CHOLMOD's simplicial packed layout), and
+  /// d = L^-1 J^T b computed here from g = J^T b. Returns false (R left empty) if a diagonal
+  /// entry is not positive or d is not finite.
+  bool setFromCholesky(int n, int tail_start, const long* Lp, const long* Li, const double* Lx,
+                       const Eigen::VectorXd& g);
+
   /// Empties the factor and makes every later column part of the tail (tail_start = 0).
   void clear();
 
@@ -51,6 +58,12 @@ class SqrtInformation {
   void solveLast(int count, Eigen::VectorXd* delta) const;
   /// Back substitution over the whole factor (head rows use the tail's solution).
   void solveAll(Eigen::VectorXd* delta) const;
+  /// x = (R^T R)^-1 g: forward substitution with R^T, then back substitution with R (x sized to
+  /// size()). The chord iterations of a batch step: a new gradient, this factor.
+  void solveNormal(const Eigen::VectorXd& g, Eigen::VectorXd* x) const;
+  /// Sets d = R delta, so that R's solution is `delta`: R keeps its linearisation (information)
+  /// while the estimate it stands for moves to lin [+] delta.
+  void setSolution(const Eigen::VectorXd& delta);
 
   int size() const { return n_; }
   int tailStart() const { return tail_start_; }
