@@ -7,6 +7,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "ocslam/batch/map_problem.h"
@@ -110,6 +111,70 @@ TEST(IsamLike, ResolvesEveryNSteps) {
     EXPECT_EQ(est.isamCounters().covariance_failures, 0);
     EXPECT_EQ(est.isamCounters().unconverged_solves, 0);
   }
+}
+
+TEST(IsamLike, OdometryOnlyStepsDoNotCountTowardsTheBatchPeriod) {
+  // By default (count_informative_steps) only steps that added a measurement row count towards
+  // batch_every; max_period bounds the gap whatever the count. Steps 40-119 of the circle lose
+  // their observations: with N = 30 the batch steps fall 30 informative steps apart, i.e. at 31
+  // (the count reaches 30 at the propagation after step 30's observations), then 30 steps
+  // later counting only 0-39 and 120 on, and with max_period = 50 also 50 steps after the last.
+  core::Recording rec = circle(1, 31);
+  rec.steps.resize(200);
+  rec.truth.resize(200);
+  for (int k = 40; k < 120; ++k) rec.steps[k].observations.clear();
+  std::vector<int> informative;  // steps whose observations the smoother used
+  for (int k = 0; k < 200; ++k)
+    if (!rec.steps[k].observations.empty()) informative.push_back(k);
+  auto expected = [&](int n, int max_period) {
+    std::vector<int> at;
+    int counted = 0, last = 0;
+    for (int k = 1; k < 200; ++k) {  // the propagation to pose k counts step k - 1
+      counted += std::binary_search(informative.begin(), informative.end(), k - 1) ? 1 : 0;
+      if (counted >= n || k - last >= max_period) {
+        at.push_back(k);
+        counted = 0;
+        last = k;
+      }
+    }
+    return at;
+  };
+  for (int max_period : {1000, 50}) {
+    batch::IsamLikeOptions io;
+    io.batch_every = 30;
+    io.max_period = max_period;
+    batch::IsamLike est({}, io);
+    replay::replay(rec, est);
+    EXPECT_EQ(est.isamCounters().batch_steps_at, expected(30, max_period)) << max_period;
+    EXPECT_EQ(est.isamCounters().unconverged_solves, 0);
+    // Fewer batch steps than counting every step (199 / 30 = 6).
+    if (max_period == 1000) EXPECT_LT(est.isamCounters().batch_steps, 6);
+  }
+}
+
+TEST(IsamLike, ChordIterationsReachTheSameBatchMap) {
+  // relinearize_step = 0 refactorises at every Gauss-Newton iteration; the default reuses the
+  // factor once a step is below 1e-3. Both must end every batch step at the same optimum (to
+  // 1e-6, the batch steps' accuracy), the default with fewer factorisations.
+  core::Recording rec = circle(2, 32);
+  rec.steps.resize(201);
+  rec.truth.resize(201);
+  rec.steps.back().observations.clear();
+  batch::IsamLikeOptions chord = everyStep(), refactor = everyStep();
+  refactor.relinearize_step = 0.0;
+  batch::IsamLike a({}, chord), b({}, refactor);
+  replay::replay(rec, a);
+  replay::replay(rec, b);
+  ASSERT_EQ(a.isamCounters().batch_steps_at.back(), 200);
+  EXPECT_GT(a.isamCounters().chord_iterations, 0);
+  EXPECT_EQ(b.isamCounters().chord_iterations, 0);
+  const auto factorizations = [](const batch::IsamLikeCounters& c) {
+    return c.gauss_newton_iterations - c.chord_iterations;
+  };
+  EXPECT_LT(factorizations(a.isamCounters()), factorizations(b.isamCounters()));
+  EXPECT_LT((a.state().robot() - b.state().robot()).norm(), 1e-6);
+  for (int slot = 0; slot < a.state().landmarkCount(); ++slot)
+    EXPECT_LT((a.state().landmark(slot) - b.state().landmark(slot)).norm(), 1e-6) << slot;
 }
 
 TEST(IsamLike, FullResolveEveryStepMatchesTheBatchSolutionOfThePrefix) {

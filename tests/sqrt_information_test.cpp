@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "ocslam/batch/covariance_recovery.h"
+#include "ocslam/batch/normal_equations.h"
 #include "ocslam/batch/sparse_sqrt_information.h"
 
 namespace ocslam {
@@ -130,6 +131,96 @@ TEST(SqrtInformation, RowsOutsideTheTailAreRefused) {
   const int col = 1;
   const double val = 1.0;
   EXPECT_THROW(R.addRow(&col, &val, 1, 0.0), std::logic_error);
+}
+
+TEST(SqrtInformation, SolveNormalAndSetSolutionAgreeWithTheDenseNormalEquations) {
+  // solveNormal: (R^T R)^-1 g for a new gradient g (the chord iterations); setSolution(x):
+  // d = R x, so that back substitution returns x.
+  std::mt19937 rng(5);
+  const int n = 24, tail_start = 15;
+  std::vector<Row> rows;
+  for (int i = 0; i < n; ++i) {
+    rows.push_back({{i}, {1.0 + i % 4}, 0.3});
+    rows.push_back(randomRow(rng, 0, n, 4));
+  }
+  Eigen::VectorXd b;
+  const Eigen::MatrixXd A = dense(rows, n, &b);
+  batch::SqrtInformation R;
+  ASSERT_TRUE(R.factorize(A.sparseView(), b, tail_start));
+  const Eigen::VectorXd g = Eigen::VectorXd::LinSpaced(n, -1.0, 2.0);
+  Eigen::VectorXd x;
+  R.solveNormal(g, &x);
+  const Eigen::VectorXd x_ref = (A.transpose() * A).ldlt().solve(g);
+  EXPECT_LT((x - x_ref).cwiseAbs().maxCoeff(), 1e-10 * x_ref.cwiseAbs().maxCoeff());
+  R.setSolution(x_ref);
+  Eigen::VectorXd y = Eigen::VectorXd::Zero(n);
+  R.solveAll(&y);
+  EXPECT_LT((y - x_ref).cwiseAbs().maxCoeff(), 1e-10 * x_ref.cwiseAbs().maxCoeff());
+}
+
+TEST(NormalEquations, AssembledBlocksFactorAndSolveAsTheDenseNormalEquations) {
+  // Blocks of sizes 3, 2, 3, 2, 3 in column order; factors on one or two blocks (one on a
+  // constant variable, -1, whose Jacobian must be ignored), random whitened Jacobians.
+  std::mt19937 rng(7);
+  std::normal_distribution<double> v(0.0, 1.0);
+  const std::vector<int> dim = {3, 2, 3, 2, 3};
+  std::vector<int> col(dim.size(), 0);
+  for (std::size_t k = 1; k < dim.size(); ++k) col[k] = col[k - 1] + dim[k - 1];
+  const int n = col.back() + dim.back();
+  const std::vector<std::pair<int, int>> factors = {{0, -1}, {0, 2}, {2, 1}, {2, 4}, {4, 3},
+                                                    {-1, 1}, {3, 0}, {1, 3}, {4, -1}};
+  batch::NormalEquations ne;
+  ASSERT_TRUE(ne.setPattern(col, dim, factors));
+  ne.clear();
+  Eigen::MatrixXd J = Eigen::MatrixXd::Zero(3 * static_cast<int>(factors.size()), n);
+  Eigen::VectorXd bb = Eigen::VectorXd::Zero(J.rows());
+  for (std::size_t f = 0; f < factors.size(); ++f) {
+    const int rows = 3;
+    const auto [a, c] = factors[f];
+    const int da = a < 0 ? 3 : dim[a], dc = c < 0 ? 3 : dim[c];
+    std::vector<double> Ja(rows * da), Jc(rows * dc), b(rows);
+    for (double& x : Ja) x = v(rng);
+    for (double& x : Jc) x = v(rng);
+    for (double& x : b) x = v(rng);
+    for (int i = 0; i < rows; ++i) {
+      const int r = 3 * static_cast<int>(f) + i;
+      bb(r) = b[i];
+      for (int k = 0; a >= 0 && k < da; ++k) J(r, col[a] + k) = Ja[i * da + k];
+      for (int k = 0; c >= 0 && k < dc; ++k) J(r, col[c] + k) = Jc[i * dc + k];
+    }
+    ne.addFactor(static_cast<int>(f), rows, Ja.data(), Jc.data(), b.data());
+  }
+  const Eigen::MatrixXd H = J.transpose() * J;
+  const Eigen::VectorXd g = J.transpose() * bb;
+  EXPECT_LT((ne.gradient() - g).cwiseAbs().maxCoeff(), 1e-12 * g.cwiseAbs().maxCoeff());
+  ASSERT_TRUE(ne.factorize());
+  Eigen::VectorXd x;
+  ne.solve(&x);
+  const Eigen::VectorXd x_ref = H.ldlt().solve(g);
+  EXPECT_LT((x - x_ref).cwiseAbs().maxCoeff(), 1e-10 * x_ref.cwiseAbs().maxCoeff());
+  // The exported R: R^T R = H, its solution H^-1 g, and its tail's marginal the inverse's.
+  batch::SqrtInformation R;
+  const int tail_start = col[3];
+  ASSERT_TRUE(ne.exportFactor(tail_start, &R));
+  Eigen::VectorXd y = Eigen::VectorXd::Zero(n);
+  R.solveAll(&y);
+  EXPECT_LT((y - x_ref).cwiseAbs().maxCoeff(), 1e-10 * x_ref.cwiseAbs().maxCoeff());
+  const Eigen::MatrixXd Sigma = H.inverse();
+  const Eigen::MatrixXd S = batch::recoverTrailingCovariance(R, tail_start);
+  EXPECT_LT((S - Sigma.bottomRightCorner(n - tail_start, n - tail_start)).norm(),
+            1e-10 * Sigma.norm());
+  // A gradient-only assembly changes g, not the factor: the same solve of the new g.
+  ne.clear(true);
+  std::vector<double> Ja(9, 1.0), Jc(9, 0.5), b = {1.0, -2.0, 0.5};
+  ne.addFactor(1, 3, Ja.data(), Jc.data(), b.data(), true);
+  Eigen::VectorXd g2 = Eigen::VectorXd::Zero(n);
+  for (int k = 0; k < 3; ++k) {
+    g2(col[0] + k) = 1.0 * (b[0] + b[1] + b[2]);
+    g2(col[2] + k) = 0.5 * (b[0] + b[1] + b[2]);
+  }
+  EXPECT_LT((ne.gradient() - g2).cwiseAbs().maxCoeff(), 1e-14);
+  ne.solve(&x);
+  EXPECT_LT((x - H.ldlt().solve(g2)).cwiseAbs().maxCoeff(), 1e-10);
 }
 
 }  // namespace
