@@ -148,7 +148,9 @@ TEST(IsamLike, OdometryOnlyStepsDoNotCountTowardsTheBatchPeriod) {
     EXPECT_EQ(est.isamCounters().batch_steps_at, expected(30, max_period)) << max_period;
     EXPECT_EQ(est.isamCounters().unconverged_solves, 0);
     // Fewer batch steps than counting every step (199 / 30 = 6).
-    if (max_period == 1000) EXPECT_LT(est.isamCounters().batch_steps, 6);
+    if (max_period == 1000) {
+      EXPECT_LT(est.isamCounters().batch_steps, 6);
+    }
   }
 }
 

@@ -6,7 +6,8 @@
 #   tools/bench.sh                 build, then ocslam-perf, the app timings and ocslam-bench
 #   tools/bench.sh --perf-only     only ocslam-perf (extra arguments after -- go to it)
 #   tools/bench.sh --apps-only     only the app timings: ocslam-map on the Victoria Park graph
-#                                  with both linear solvers, the 50-run Table I Monte Carlo
+#                                  with both linear solvers, isam-like on the graph, the raw
+#                                  log and MRCLAM, the 50-run Table I Monte Carlo
 #   tools/bench.sh --bench-only    only ocslam-bench (extra arguments after -- go to it)
 #   BUILD_DIR=dir JOBS=n           build folder (default build-bench) and parallel jobs (nproc)
 #
@@ -55,6 +56,23 @@ if [ "$run_apps" = 1 ]; then
   else
     echo "== batch MAP: $graph not found, skipped"
   fi
+  # The incremental smoother (docs/performance.md, 4b): estimator CPU and its split (-v
+  # counters: batch steps, covariance recovery; the rest is the incremental updates), peak RSS.
+  raw=$datasets/victoria_park_raw
+  mrclam=$datasets/mrclam7
+  for run in "graph|$graph|" "raw|$raw|" \
+    "mrclam7 robot 1|$mrclam|--robot 1 --known-landmarks 6,9,11,16,19 --odometry-scale auto"; do
+    IFS='|' read -r label input opts <<< "$run"
+    if [ -e "$input" ]; then
+      echo "== isam-like, $label"
+      # shellcheck disable=SC2086
+      /usr/bin/time -f "   peak RSS %M KiB" "$BUILD_DIR/apps/ocslam-replay" -i "$input" $opts \
+        -f isam-like -v 2>&1 | grep -E 'batch_steps =|gauss_newton|chord|batch_cpu_s|covariance_cpu_s|ceres_fallbacks|position RMSE|Total CPU|peak RSS' |
+        sed 's/^.*isam-like: /   /'
+    else
+      echo "== isam-like: $input not found, skipped"
+    fi
+  done
   echo "== Monte Carlo Table I, 50 runs, all estimators, --threads 2"
   start=$(date +%s.%N)
   "$BUILD_DIR/apps/ocslam-montecarlo" --scenario table1 --runs 50 --seed 1 --threads 2 -q |

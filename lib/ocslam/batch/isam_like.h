@@ -8,14 +8,20 @@
 // the paper's iSAM run, reports the current-state estimate at every step, never a smoothed past:
 //   - every step adds its odometry and measurement rows, whitened Jacobians at the current
 //     estimate, and eliminates them into R by Givens rotations; a new variable enters at the end
-//     of the ordering; the newest pose and the landmarks come from back substitution;
-//   - a batch step every `batch_every` steps (N = 100, as iSAM), or earlier when the tail of R
-//     has grown past `fill_factor` times its size after the last batch step: every factor is
-//     relinearised at the current estimate, the columns reordered (CCOLAMD: poses first by
-//     fill, then the landmarks, the newest pose last) and R refactorised; Gauss-Newton iterates
-//     until the contraction of its steps puts the estimate within `accuracy` of the optimum
-//     (Ceres' Levenberg-Marquardt with the lateral-sigma continuation only if Gauss-Newton
-//     fails), so the estimate after a batch step is the batch MAP of the prefix;
+//     of the ordering; the newest pose comes from back substitution, and after a measurement
+//     the state's Kalman form of the same row, which is R's solution for the newest pose and
+//     the landmarks;
+//   - a batch step once `batch_every` steps (N = 100, as iSAM) that added a measurement row
+//     have passed, or `max_period` steps in all, or (optional) when the tail of R has grown past
+//     `fill_factor` times its size after the last batch step: every factor is relinearised at
+//     the current estimate, the columns reordered (CCOLAMD: poses first by fill, then the
+//     landmarks, the newest pose last) and R refactorised (batch/normal_equations.h: Cholesky
+//     of J^T J, CHOLMOD's analysis once per batch step; SuiteSparseQR of J if an odometry factor
+//     has a stiff direction); Gauss-Newton (chord iterations once the steps are small, halved
+//     steps where the cost rises) iterates until the contraction of its steps puts the estimate
+//     within `accuracy` of the optimum (Ceres' Levenberg-Marquardt with the lateral-sigma
+//     continuation only if that fails), so the estimate after a batch step is the batch MAP of
+//     the prefix;
 //   - the joint marginal of [newest pose; landmarks] is recovered from R at each batch step by
 //     the recursion of Kaess & Dellaert (batch/covariance_recovery.h); between batch steps it is
 //     updated by the same rows that enter R (the rank-2 forms of (21)-(24), (32)-(33), (49)-(51)
