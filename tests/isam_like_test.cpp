@@ -7,6 +7,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "ocslam/batch/map_problem.h"
@@ -22,6 +23,15 @@
 namespace ocslam {
 namespace {
 
+// Batch steps every N steps, odometry-only ones included (IsamLikeOptions::
+// count_informative_steps off), so that a test knows where they fall.
+batch::IsamLikeOptions everyStep(int n = 100) {
+  batch::IsamLikeOptions io;
+  io.batch_every = n;
+  io.count_informative_steps = false;
+  return io;
+}
+
 core::Recording circle(int loops, std::uint64_t seed) {
   sim::CircleScenario sc;
   sc.loops = loops;
@@ -33,8 +43,7 @@ TEST(IsamLike, ZeroNoiseRecordingGivesTheTruth) {
   sc.loops = 1;
   sc.noise = false;
   const core::Recording rec = sim::simulate(sc, 3);
-  batch::IsamLikeOptions io;
-  io.batch_every = 50;
+  batch::IsamLikeOptions io = everyStep(50);
   batch::IsamLike est({}, io);
   double worst = 0;
   replay::replay(rec, est, [&](int k, const estimators::SlamState& s) {
@@ -91,8 +100,7 @@ TEST(IsamLike, ResolvesEveryNSteps) {
   rec.steps.resize(150);
   rec.truth.resize(150);
   for (int n : {1, 37, 100}) {  // 149 re-solves, 4, 1
-    batch::IsamLikeOptions io;
-    io.batch_every = n;
+    batch::IsamLikeOptions io = everyStep(n);
     batch::IsamLike est({}, io);
     const replay::ReplayResult r = replay::replay(rec, est);
     const int last = static_cast<int>(rec.steps.size()) - 1;
@@ -105,6 +113,72 @@ TEST(IsamLike, ResolvesEveryNSteps) {
   }
 }
 
+TEST(IsamLike, OdometryOnlyStepsDoNotCountTowardsTheBatchPeriod) {
+  // By default (count_informative_steps) only steps that added a measurement row count towards
+  // batch_every; max_period bounds the gap whatever the count. Steps 40-119 of the circle lose
+  // their observations: with N = 30 the batch steps fall 30 informative steps apart, i.e. at 31
+  // (the count reaches 30 at the propagation after step 30's observations), then 30 steps
+  // later counting only 0-39 and 120 on, and with max_period = 50 also 50 steps after the last.
+  core::Recording rec = circle(1, 31);
+  rec.steps.resize(200);
+  rec.truth.resize(200);
+  for (int k = 40; k < 120; ++k) rec.steps[k].observations.clear();
+  std::vector<int> informative;  // steps whose observations the smoother used
+  for (int k = 0; k < 200; ++k)
+    if (!rec.steps[k].observations.empty()) informative.push_back(k);
+  auto expected = [&](int n, int max_period) {
+    std::vector<int> at;
+    int counted = 0, last = 0;
+    for (int k = 1; k < 200; ++k) {  // the propagation to pose k counts step k - 1
+      counted += std::binary_search(informative.begin(), informative.end(), k - 1) ? 1 : 0;
+      if (counted >= n || k - last >= max_period) {
+        at.push_back(k);
+        counted = 0;
+        last = k;
+      }
+    }
+    return at;
+  };
+  for (int max_period : {1000, 50}) {
+    batch::IsamLikeOptions io;
+    io.batch_every = 30;
+    io.max_period = max_period;
+    batch::IsamLike est({}, io);
+    replay::replay(rec, est);
+    EXPECT_EQ(est.isamCounters().batch_steps_at, expected(30, max_period)) << max_period;
+    EXPECT_EQ(est.isamCounters().unconverged_solves, 0);
+    // Fewer batch steps than counting every step (199 / 30 = 6).
+    if (max_period == 1000) {
+      EXPECT_LT(est.isamCounters().batch_steps, 6);
+    }
+  }
+}
+
+TEST(IsamLike, ChordIterationsReachTheSameBatchMap) {
+  // relinearize_step = 0 refactorises at every Gauss-Newton iteration; the default reuses the
+  // factor once a step is below 1e-3. Both must end every batch step at the same optimum (to
+  // 1e-6, the batch steps' accuracy), the default with fewer factorisations.
+  core::Recording rec = circle(2, 32);
+  rec.steps.resize(201);
+  rec.truth.resize(201);
+  rec.steps.back().observations.clear();
+  batch::IsamLikeOptions chord = everyStep(), refactor = everyStep();
+  refactor.relinearize_step = 0.0;
+  batch::IsamLike a({}, chord), b({}, refactor);
+  replay::replay(rec, a);
+  replay::replay(rec, b);
+  ASSERT_EQ(a.isamCounters().batch_steps_at.back(), 200);
+  EXPECT_GT(a.isamCounters().chord_iterations, 0);
+  EXPECT_EQ(b.isamCounters().chord_iterations, 0);
+  const auto factorizations = [](const batch::IsamLikeCounters& c) {
+    return c.gauss_newton_iterations - c.chord_iterations;
+  };
+  EXPECT_LT(factorizations(a.isamCounters()), factorizations(b.isamCounters()));
+  EXPECT_LT((a.state().robot() - b.state().robot()).norm(), 1e-6);
+  for (int slot = 0; slot < a.state().landmarkCount(); ++slot)
+    EXPECT_LT((a.state().landmark(slot) - b.state().landmark(slot)).norm(), 1e-6) << slot;
+}
+
 TEST(IsamLike, FullResolveEveryStepMatchesTheBatchSolutionOfThePrefix) {
   // With N = 1 the newest pose after each re-solve is the MAP estimate of the prefix; the
   // observations of that step then only move it by the window solve, so compare at a step right
@@ -113,8 +187,7 @@ TEST(IsamLike, FullResolveEveryStepMatchesTheBatchSolutionOfThePrefix) {
   rec.steps.resize(120);
   rec.truth.resize(120);
   rec.steps.back().observations.clear();
-  batch::IsamLikeOptions io;
-  io.batch_every = 1;
+  batch::IsamLikeOptions io = everyStep(1);
   batch::IsamLike est({}, io);
   replay::replay(rec, est);
   // A second smoother with a different period ends with a full re-solve at the same step
@@ -135,12 +208,16 @@ TEST(IsamLike, AfterAResolveTheEstimateAndMarginalsAreTheBatchMapOnes) {
   rec.steps.resize(101);
   rec.truth.resize(101);
   rec.steps.back().observations.clear();
-  batch::IsamLike est({});
+  batch::IsamLike est({}, everyStep());
   replay::replay(rec, est);
   ASSERT_EQ(est.isamCounters().batch_steps_at, std::vector<int>{100});
   batch::MapOptions mo;
   mo.init = batch::Initialization::kDeadReckoning;
   mo.compute_covariance = true;
+  // Ceres' own stopping rules tightened: at its defaults (1e-12) LM stops ~1e-5 m short (the
+  // smoother's Gauss-Newton, halving a step that raises the cost, no longer hands this batch
+  // step to Ceres).
+  mo.function_tolerance = mo.gradient_tolerance = mo.parameter_tolerance = 1e-16;
   const batch::MapResult map = replay::solveMapFromGuesses(rec, mo);
   ASSERT_TRUE(map.summary.usable);
   const estimators::SlamState& s = est.state();
@@ -160,8 +237,7 @@ TEST(IsamLike, AfterEveryBatchStepTheEstimateIsTheBatchMap) {
   // Batch steps at 25, 50, 75, 100: at each, the newest pose and every landmark must be the
   // batch MAP of the same prefix (ocslam-map's Ceres solve from dead reckoning), to 1e-6.
   const core::Recording full = circle(1, 9);
-  batch::IsamLikeOptions io;
-  io.batch_every = 25;
+  batch::IsamLikeOptions io = everyStep(25);
   for (int k : {25, 50, 75, 100}) {
     core::Recording rec = full;
     rec.steps.resize(k + 1);
@@ -198,7 +274,7 @@ TEST(IsamLike, StoppingOnTheContractionEstimateKeepsTheBatchMapAndSavesIteration
   rec.steps.resize(k + 1);
   rec.truth.resize(k + 1);
   rec.steps.back().observations.clear();  // the state right after the batch step at k
-  batch::IsamLikeOptions fast, tight;
+  batch::IsamLikeOptions fast = everyStep(), tight = everyStep();
   tight.accuracy = 0.0;
   batch::IsamLike a({}, fast), b({}, tight);
   replay::replay(rec, a);
@@ -237,7 +313,10 @@ TEST(IsamLike, CholeskyOfTheNormalEquationsGivesTheQrFactorsEstimate) {
   batch::IsamLike a({}), b({}, qr);
   replay::replay(rec, a);
   replay::replay(rec, b);
-  EXPECT_EQ(a.isamCounters().cholesky_factorizations, a.isamCounters().gauss_newton_iterations);
+  // Every iteration factorises by Cholesky, except the chord iterations (relinearize_step),
+  // which reuse the last factor.
+  EXPECT_EQ(a.isamCounters().cholesky_factorizations,
+            a.isamCounters().gauss_newton_iterations - a.isamCounters().chord_iterations);
   EXPECT_GT(a.isamCounters().cholesky_factorizations, 0);
   EXPECT_EQ(b.isamCounters().cholesky_factorizations, 0);
   EXPECT_LT((a.state().robot() - b.state().robot()).norm(), 1e-6);
