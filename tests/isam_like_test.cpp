@@ -372,6 +372,28 @@ TEST(IsamLike, BetweenBatchStepsTheEstimateIsCloseToAFreshBatchSolve) {
   }
 }
 
+TEST(IsamLike, KnownLandmarksAreNotPriorsUnlessAsked) {
+  // The filters do not use KNOWN positions (they only choose the landmarks to score and anchor
+  // the MAP reference), so by default the smoother does not either: the same estimate with and
+  // without KNOWN lines. With use_known_priors it uses them, and lands elsewhere.
+  sim::IndoorScenario sc;
+  sc.loops = 1;
+  const core::Recording with_known = sim::simulate(sc, 1);
+  ASSERT_FALSE(with_known.known.empty());
+  core::Recording without_known = with_known;
+  without_known.known.clear();
+  auto finalPose = [](const core::Recording& rec, const batch::IsamLikeOptions& io) {
+    batch::IsamLike est({}, io);
+    replay::replay(rec, est);
+    return Eigen::Vector3d(est.state().robot());
+  };
+  batch::IsamLikeOptions plain;
+  EXPECT_EQ(finalPose(with_known, plain), finalPose(without_known, plain));
+  batch::IsamLikeOptions priors;
+  priors.use_known_priors = true;
+  EXPECT_GT((finalPose(with_known, priors) - finalPose(without_known, priors)).norm(), 1e-6);
+}
+
 TEST(IsamLike, StateCovarianceIsTheMarginalRecoveredFromR) {
   // At every step the state's robot covariance (updated by the same rows that enter R) equals
   // the newest pose's marginal recovered from R.

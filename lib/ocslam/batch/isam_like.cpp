@@ -250,7 +250,7 @@ void IsamLike::reset(const core::Recording& recording) {
   Graph& g = *graph_;
   g.kind = batch::measurementKind(recording);  // throws for bearing-only and other models
   g.stiff_sigma = isam_.lateral_sigma;
-  g.known_landmarks = &recording.known;
+  g.known_landmarks = isam_.use_known_priors ? &recording.known : &no_known_landmarks_;
   ceres::Problem::Options po;
   po.manifold_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
   g.problem = std::make_unique<ceres::Problem>(po);

@@ -30,6 +30,7 @@
 // covariance. Ceres (only for a failed Gauss-Newton) runs single-threaded.
 
 #include <Eigen/SparseCore>
+#include <map>
 #include <memory>
 #include <vector>
 
@@ -86,6 +87,11 @@ struct IsamLikeOptions {
   double lateral_sigma_start = 1e-2;
   double lateral_sigma_step = 100.0;
   double tiny_start_sigma = 1e-4;  ///< below it pose 0 is held at START (batch MAP's kAuto)
+  /// Priors from the recording's KNOWN landmarks. Off by default: the filters do not use them
+  /// (KNOWN positions only select the landmarks to score and anchor the batch MAP reference),
+  /// and the paper's iSAM processed the same measurements as its filters, so the iSAM column
+  /// must not know the map either (docs/estimators.md, "Incremental smoothing (isam-like)").
+  bool use_known_priors = false;
 };
 
 /// Work counters of the smoother (beyond EstimatorCounters). CPU times are thread CPU time; the
@@ -143,6 +149,7 @@ class IsamLike final : public estimators::Estimator {
 
   IsamLikeOptions isam_;
   IsamLikeCounters isam_counters_;
+  const std::map<int, core::KnownLandmark> no_known_landmarks_;  ///< without use_known_priors
   std::unique_ptr<Graph> graph_;
   bool stopped_ = false;        ///< the estimate stopped being finite: nothing is solved
   int counted_steps_ = 0;       ///< steps counted towards batch_every since the last batch step
