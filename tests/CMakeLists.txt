@@ -32,6 +32,7 @@ set(OCSLAM_DATASET_TESTS
   "MrclamLoader.Mrclam7Robot1AgreesWithVicon"
   "MrclamLoader.MaxPosesTruncates"
   "MrclamLoader.Mrclam7OdometryScaleLeaveOneOut"
+  "MrclamLoader.Mrclam7ResectedStartAgreesWithVicon"
   "FailedRuns.FejAndOcEkfOnMrclam7AreCaughtAndReportedNotAveraged"
   "VictoriaParkRawLoader.GoldenCountsOnTheShippedFiles"
   "VictoriaParkRawLoader.FrameAveragedControlsReproduceTheSampledDeadReckoning"

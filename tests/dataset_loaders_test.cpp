@@ -18,6 +18,7 @@
 #include "ocslam/io/victoria_park_raw.h"
 #include "ocslam/models/ackermann_model.h"
 #include "ocslam/models/relative_pose_model.h"
+#include "ocslam/models/unicycle_model.h"
 #include "test_support.h"
 
 namespace ocslam {
@@ -539,6 +540,77 @@ TEST(MrclamLoader, Mrclam7OdometryScaleLeaveOneOut) {
   EXPECT_LT(fit.v_scale, 0.97);
   EXPECT_GT(fit.w_scale, 0.8);
   EXPECT_LT(fit.w_scale, 0.97);
+}
+
+// START without Vicon (docs/datasets.md): with KNOWN landmarks the loader resects pose 0 from
+// their first sightings; noise-free sightings from a robot that moves give it exactly, one
+// KNOWN landmark is not enough, and kAuto keeps the Vicon start when there is one.
+TEST(MrclamLoader, ResectsStartFromTheKnownLandmarks) {
+  TempDir dir;
+  writeSmallMrclam(dir);
+  const core::Pose2 start(0.7, -0.4, 2.5);
+  const Eigen::Vector2d l6(1.0, 0.0), l7(0.0, 2.0);
+  // Odometry at 1 Hz: v 0.2 m/s, w 0.1 rad/s; exact sightings of 6 at t 10 and 7 at t 12.
+  writeFile(dir / "Robot1_Odometry.dat",
+            "# h\n10.000 0.2 0.1\n11.000 0.2 0.1\n12.000 0.2 0.1\n13.000 0.0 0.0\n");
+  models::UnicycleModel motion;
+  auto sighting = [](double t, int barcode, const core::Pose2& x, const Eigen::Vector2d& l) {
+    const Eigen::Vector2d d = l - x.head<2>();
+    char line[128];
+    std::snprintf(line, sizeof line, "%.3f %d %.15f %.15f\n", t, barcode, d.norm(),
+                  core::wrapAngle(std::atan2(d.y(), d.x()) - x(2)));
+    return std::string(line);
+  };
+  core::Pose2 x = start;
+  std::string meas = "# h\n" + sighting(10.0, 63, x, l6);
+  for (int i = 0; i < 2; ++i) x = motion.propagate(x, (ControlVec(2) << 0.2, 0.1).finished(), 1.0);
+  meas += sighting(12.0, 81, x, l7);
+  writeFile(dir / "Robot1_Measurement.dat", meas);
+  std::filesystem::remove(dir / "Robot1_Groundtruth.dat");
+  io::MrclamOptions opt;
+  opt.known_subjects = {6, 7};
+  opt.resection_window_s = 0.0;
+  io::MrclamReport report;
+  const core::Recording rec = io::loadMrclam(dir.path(), opt, &report);
+  EXPECT_EQ(report.start, "resection");
+  EXPECT_EQ(report.resection.sightings, 2);
+  EXPECT_EQ(report.resection.subjects, (std::vector<int>{6, 7}));
+  EXPECT_DOUBLE_EQ(report.resection.window_s, 2.0);
+  EXPECT_LT((rec.start - start).norm(), 1e-9);
+  EXPECT_LT(report.resection.rms_m, 1e-9);
+  EXPECT_DOUBLE_EQ(rec.start_cov(0, 0), opt.resected_sigma_xy * opt.resected_sigma_xy);
+  EXPECT_DOUBLE_EQ(rec.start_cov(2, 2), opt.resected_sigma_phi * opt.resected_sigma_phi);
+
+  opt.known_subjects = {6};  // one landmark leaves the rotation free
+  EXPECT_THROW(io::loadMrclam(dir.path(), opt), core::InputError);
+  opt.known_subjects = {};
+  EXPECT_EQ(io::loadMrclam(dir.path(), opt, &report).start, core::Pose2::Zero());
+  EXPECT_EQ(report.start, "origin");
+  opt.start = io::MrclamOptions::Start::kVicon;
+  EXPECT_THROW(io::loadMrclam(dir.path(), opt), core::InputError);  // no Vicon file
+}
+
+// The resection on real data: on every robot of mrclam7, resected from the five surveyed
+// landmarks Table III gives as KNOWN and the odometry as recorded (as on mrclam1), START lies
+// within three resected sigmas of the Vicon pose (which the resection never reads).
+TEST(MrclamLoader, Mrclam7ResectedStartAgreesWithVicon) {
+  SKIP_WITHOUT("mrclam7");
+  for (int robot = 1; robot <= 5; ++robot) {
+    SCOPED_TRACE("robot " + std::to_string(robot));
+    io::MrclamOptions opt;
+    opt.robot = robot;
+    opt.known_subjects = {6, 9, 11, 16, 19};
+    opt.start = io::MrclamOptions::Start::kResection;
+    io::MrclamReport report;
+    const core::Recording rec = io::loadMrclam(datasetsDir() + "/mrclam7", opt, &report);
+    ASSERT_TRUE(rec.hasTruth());
+    const double dxy = (rec.start.head<2>() - rec.truth.front().head<2>()).norm();
+    const double dphi = std::abs(core::wrapAngle(rec.start(2) - rec.truth.front()(2)));
+    std::printf("robot %d: resected START %.3f m, %.4f rad from Vicon (%d sightings, %.1f s)\n",
+                robot, dxy, dphi, report.resection.sightings, report.resection.window_s);
+    EXPECT_LT(dxy, 3 * opt.resected_sigma_xy);
+    EXPECT_LT(dphi, 3 * opt.resected_sigma_phi);
+  }
 }
 
 TEST(MrclamLoader, InsertsPosesAtMeasurementTimes) {

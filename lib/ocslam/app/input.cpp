@@ -107,6 +107,12 @@ io::Dataset loadInput(const InputOptions& input, io::DatasetFormat format) {
     opt.mrclam.max_poses = input.max_poses;
   }
   io::Dataset data = io::loadDataset(input.path, format, opt);
+  if (mrclam && !data.recording.hasTruth() && !data.recording.known.empty())
+    spdlog::info(
+        "no Vicon: START ({:.3f}, {:.3f}, {:.4f}) resected from the KNOWN landmarks' first "
+        "sightings, sigma {} m, {} rad (docs/datasets.md)",
+        data.recording.start(0), data.recording.start(1), data.recording.start(2),
+        opt.mrclam.resected_sigma_xy, opt.mrclam.resected_sigma_phi);
   if (input.max_poses > 0 && format != io::DatasetFormat::kVictoriaRaw)
     data.recording = batch::firstSteps(data.recording, input.max_poses);
   return data;

@@ -204,7 +204,9 @@ void checkOptions(const std::string& dir, const MrclamOptions& o) {
     bad("odometry noise densities must be positive");
   if (!(o.sigma_range > 0.0) || !(o.sigma_bearing > 0.0))
     bad("measurement sigmas must be positive");
-  if (!(o.start_sigma_xy > 0.0) || !(o.start_sigma_phi > 0.0)) bad("start sigmas must be positive");
+  if (!(o.start_sigma_xy > 0.0) || !(o.start_sigma_phi > 0.0) || !(o.resected_sigma_xy > 0.0) ||
+      !(o.resected_sigma_phi > 0.0))
+    bad("start sigmas must be positive");
 }
 
 /// Appends steps in time order, splitting long intervals and honouring max_poses.
@@ -361,6 +363,65 @@ void attachTruth(const std::string& truth_path, core::Recording* rec, MrclamRepo
 
 }  // namespace
 
+StartResection resectStart(const core::Recording& rec, double min_window_s) {
+  const std::string where = rec.source.empty() ? std::string("recording") : rec.source;
+  if (!rec.motion || !rec.measurement || !rec.measurement->invertible())
+    throw core::InputError(where, 0,
+                           "resecting START needs a motion model and an invertible measurement "
+                           "model");
+  StartResection fit;
+  std::vector<Eigen::Vector2d> local, world;  // each sighting in pose 0's frame, and its survey
+  core::Pose2 x = core::Pose2::Zero();
+  for (std::size_t k = 0; k < rec.steps.size(); ++k) {
+    if (k > 0)
+      x = rec.motion->propagate(x, rec.steps[k - 1].control, rec.steps[k].t - rec.steps[k - 1].t);
+    for (const core::Observation& o : rec.steps[k].observations) {
+      const auto known = rec.known.find(o.landmark_id);
+      if (known == rec.known.end()) continue;
+      const Eigen::Vector2d r = rec.measurement->toRelative(o.z);
+      const double c = std::cos(x(2)), s = std::sin(x(2));
+      local.push_back(x.head<2>() + Eigen::Vector2d(c * r.x() - s * r.y(), s * r.x() + c * r.y()));
+      world.push_back(known->second.p);
+      if (std::find(fit.subjects.begin(), fit.subjects.end(), o.landmark_id) == fit.subjects.end())
+        fit.subjects.push_back(o.landmark_id);
+      fit.window_s = rec.steps[k].t - rec.steps.front().t;
+    }
+    // The whole step is in: the first with a second landmark, at or after min_window_s.
+    if (fit.subjects.size() >= 2 && rec.steps[k].t - rec.steps.front().t >= min_window_s) break;
+  }
+  if (fit.subjects.size() < 2)
+    throw core::InputError(where, 0,
+                           "resecting START needs sightings of two distinct KNOWN landmarks (" +
+                               std::to_string(fit.subjects.size()) +
+                               " seen); give more --known-landmarks");
+  // Closed-form 2-D Procrustes: the rotation that best maps the centred local points onto the
+  // centred survey points, then the translation between the centroids.
+  Eigen::Vector2d lc = Eigen::Vector2d::Zero(), wc = Eigen::Vector2d::Zero();
+  for (std::size_t i = 0; i < local.size(); ++i) {
+    lc += local[i];
+    wc += world[i];
+  }
+  lc /= static_cast<double>(local.size());
+  wc /= static_cast<double>(world.size());
+  double dot = 0.0, cross = 0.0;
+  for (std::size_t i = 0; i < local.size(); ++i) {
+    const Eigen::Vector2d a = local[i] - lc, b = world[i] - wc;
+    dot += a.dot(b);
+    cross += a.x() * b.y() - a.y() * b.x();
+  }
+  const double theta = std::atan2(cross, dot);
+  const double c = std::cos(theta), s = std::sin(theta);
+  const Eigen::Matrix2d rot = (Eigen::Matrix2d() << c, -s, s, c).finished();
+  const Eigen::Vector2d t = wc - rot * lc;
+  double sum_sq = 0.0;
+  for (std::size_t i = 0; i < local.size(); ++i)
+    sum_sq += (rot * local[i] + t - world[i]).squaredNorm();
+  fit.sightings = static_cast<int>(local.size());
+  fit.rms_m = std::sqrt(sum_sq / static_cast<double>(local.size()));
+  fit.start = core::Pose2(t.x(), t.y(), core::wrapAngle(theta));
+  return fit;
+}
+
 core::Recording loadMrclam(const std::string& dir, const MrclamOptions& options,
                            MrclamReport* report_out) {
   checkOptions(dir, options);
@@ -397,11 +458,30 @@ core::Recording loadMrclam(const std::string& dir, const MrclamOptions& options,
   report.landmark_sightings = static_cast<int>(rec.measurementCount());
 
   const std::string truth_path = dir + "/" + robot + "_Groundtruth.dat";
-  if (std::filesystem::exists(truth_path)) attachTruth(truth_path, &rec, &report);
-  rec.start_cov = Eigen::Vector3d(options.start_sigma_xy * options.start_sigma_xy,
-                                  options.start_sigma_xy * options.start_sigma_xy,
-                                  options.start_sigma_phi * options.start_sigma_phi)
-                      .asDiagonal();
+  const bool has_truth_file = std::filesystem::exists(truth_path);
+  if (has_truth_file) attachTruth(truth_path, &rec, &report);  // sets START to the Vicon pose
+  using Start = MrclamOptions::Start;
+  Start start = options.start;
+  if (start == Start::kAuto)
+    start = has_truth_file       ? Start::kVicon
+            : !rec.known.empty() ? Start::kResection
+                                 : Start::kOrigin;
+  if (start == Start::kVicon && !has_truth_file)
+    throw core::InputError(truth_path, 0, "START from Vicon needs this file");
+  double sigma_xy = options.start_sigma_xy, sigma_phi = options.start_sigma_phi;
+  report.start = "vicon";
+  if (start == Start::kOrigin) {
+    rec.start = core::Pose2::Zero();
+    report.start = "origin";
+  } else if (start == Start::kResection) {
+    report.resection = resectStart(rec, options.resection_window_s);
+    rec.start = report.resection.start;
+    report.start = "resection";
+    sigma_xy = options.resected_sigma_xy;
+    sigma_phi = options.resected_sigma_phi;
+  }
+  rec.start_cov =
+      Eigen::Vector3d(sigma_xy * sigma_xy, sigma_xy * sigma_xy, sigma_phi * sigma_phi).asDiagonal();
   if (report_out) *report_out = report;
   return rec;
 }

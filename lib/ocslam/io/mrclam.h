@@ -33,10 +33,24 @@ struct MrclamOptions {
   double turn_rate_noise_density = 1.9e-3;
   double sigma_range = 0.125;     ///< m (residuals against Vicon, SOURCE.md)
   double sigma_bearing = 0.0275;  ///< rad
-  /// Standard deviations of the start prior. With ground truth the start is the Vicon pose at
-  /// the first odometry time (sub-millimetre survey), else (0, 0, 0), which then defines the frame.
+  /// Where START comes from (docs/datasets.md, "START without Vicon").
+  enum class Start {
+    kAuto,  ///< kVicon with a ground-truth file, else kResection with KNOWN landmarks, else kOrigin
+    kVicon,      ///< the Vicon pose at the first odometry time (an input error without it)
+    kResection,  ///< resectStart: from the first sightings of the KNOWN landmarks
+    kOrigin,     ///< (0, 0, 0): the robot's own frame (inconsistent with KNOWN survey priors)
+  };
+  Start start = Start::kAuto;
+  /// Standard deviations of the start prior for kVicon and kOrigin (sub-millimetre survey; the
+  /// origin then defines the frame).
   double start_sigma_xy = 1e-3;   ///< m
   double start_sigma_phi = 1e-3;  ///< rad
+  /// Standard deviations of a resected START (kResection), rounded up from the RMS error of the
+  /// resection against Vicon on mrclam7's five robots (0.98 m, 0.13 rad; docs/datasets.md).
+  double resected_sigma_xy = 1.0;   ///< m
+  double resected_sigma_phi = 0.3;  ///< rad
+  /// resectStart's min_window_s (s).
+  double resection_window_s = 20.0;
   /// Landmark subjects whose surveyed positions (Landmark_Groundtruth.dat) become KNOWN
   /// landmarks, as a corner log's KNOWN lines: MAP priors and the `known` scoring set. Their
   /// sigma is the larger surveyed sd, at least kMinKnownSigma. Each must be in the survey.
@@ -64,6 +78,25 @@ struct OdometryScale {
 /// other robot has ground truth.
 OdometryScale fitOdometryScale(const std::string& dir, int excluded_robot);
 
+/// START resected from the KNOWN landmarks' first sightings (docs/datasets.md, "START without
+/// Vicon").
+struct StartResection {
+  core::Pose2 start = core::Pose2::Zero();  ///< pose 0 in the survey frame
+  int sightings = 0;                        ///< KNOWN sightings in the fit
+  std::vector<int> subjects;                ///< the distinct KNOWN landmarks among them
+  double window_s = 0.0;                    ///< from the first step to the last sighting used
+  double rms_m = 0.0;                       ///< RMS of the fitted sightings' misfit
+};
+
+/// Dead-reckons `rec` from (0, 0, 0) with its own motion model up to the first step at least
+/// min_window_s after the first at which two distinct KNOWN landmarks have been seen, places every
+/// KNOWN sighting up to there in pose 0's frame (the measurement model's inverse), and fits the
+/// rigid SE(2) transform that maps those points onto the landmarks' known positions (least squares,
+/// closed form): that transform is pose 0 in the survey frame. Ignores rec.start and rec.truth.
+/// Throws core::InputError (line 0) if fewer than two distinct KNOWN landmarks are ever seen or the
+/// model is not invertible.
+StartResection resectStart(const core::Recording& rec, double min_window_s);
+
 /// What the loader read and what it dropped.
 struct MrclamReport {
   int odometry_rows = 0;
@@ -79,6 +112,9 @@ struct MrclamReport {
   bool has_truth = false;
   int truth_rows = 0;
   int truth_steps_clamped = 0;  ///< steps outside the Vicon time span (held at the end sample)
+  /// How START was set: "vicon", "resection" or "origin"; with "resection", the fit.
+  std::string start = "origin";
+  StartResection resection;
 };
 
 /// Loads robot options.robot of the dataset in `dir`. Throws core::InputError "file:line: ..." on
