@@ -11,6 +11,7 @@
 #include <set>
 #include <string>
 
+#include "ocslam/batch/map_problem.h"
 #include "ocslam/core/angles.h"
 #include "ocslam/core/input_error.h"
 #include "ocslam/io/mrclam.h"
@@ -19,6 +20,7 @@
 #include "ocslam/models/ackermann_model.h"
 #include "ocslam/models/relative_pose_model.h"
 #include "ocslam/models/unicycle_model.h"
+#include "ocslam/replay/map_initial_guess.h"
 #include "test_support.h"
 
 namespace ocslam {
@@ -611,6 +613,51 @@ TEST(MrclamLoader, Mrclam7ResectedStartAgreesWithVicon) {
     EXPECT_LT(dxy, 3 * opt.resected_sigma_xy);
     EXPECT_LT(dphi, 3 * opt.resected_sigma_phi);
   }
+}
+
+// A data problem of this copy of mrclam1 (docs/datasets.md, "Table III on MRCLAM"): a MAP of
+// robot 1's first 20000 poses, without KNOWN landmarks, matches the survey rigidly to within a
+// metre on 13 landmarks (0.6 m at worst), but puts subject 11 where the survey has 17 and 17
+// where it has 11, 6 m away. So neither may be a KNOWN prior there.
+TEST(MrclamLoader, Mrclam1SurveyHasSubjects11And17Swapped) {
+  SKIP_WITHOUT("mrclam1");
+  io::MrclamOptions opt;
+  opt.max_poses = 20000;
+  const core::Recording rec = io::loadMrclam(datasetsDir() + "/mrclam1", opt);
+  batch::MapOptions map;
+  const batch::MapResult result = replay::solveMapFromGuesses(rec, map);
+  ASSERT_TRUE(result.summary.converged);
+  const auto& survey = rec.truth_landmarks;
+  // Rigid fit (2-D Procrustes) of the MAP's landmarks onto the survey, 11 and 17 left out.
+  std::vector<int> ids;
+  for (const auto& [id, p] : result.landmarks)
+    if (id != 11 && id != 17 && survey.count(id)) ids.push_back(id);
+  ASSERT_GE(ids.size(), 10u);
+  Eigen::Vector2d mc = Eigen::Vector2d::Zero(), sc = Eigen::Vector2d::Zero();
+  for (int id : ids) {
+    mc += result.landmarks.at(id);
+    sc += survey.at(id);
+  }
+  mc /= static_cast<double>(ids.size());
+  sc /= static_cast<double>(ids.size());
+  double dot = 0, cross = 0;
+  for (int id : ids) {
+    const Eigen::Vector2d a = result.landmarks.at(id) - mc, b = survey.at(id) - sc;
+    dot += a.dot(b);
+    cross += a.x() * b.y() - a.y() * b.x();
+  }
+  const double th = std::atan2(cross, dot);
+  const Eigen::Matrix2d rot =
+      (Eigen::Matrix2d() << std::cos(th), -std::sin(th), std::sin(th), std::cos(th)).finished();
+  auto inSurvey = [&](int id) {
+    return Eigen::Vector2d(rot * (result.landmarks.at(id) - mc) + sc);
+  };
+  for (int id : ids) EXPECT_LT((inSurvey(id) - survey.at(id)).norm(), 1.0) << "subject " << id;
+  ASSERT_TRUE(result.landmarks.count(11) && result.landmarks.count(17));
+  EXPECT_GT((inSurvey(11) - survey.at(11)).norm(), 3.0);
+  EXPECT_GT((inSurvey(17) - survey.at(17)).norm(), 3.0);
+  EXPECT_LT((inSurvey(11) - survey.at(17)).norm(), 1.0);
+  EXPECT_LT((inSurvey(17) - survey.at(11)).norm(), 1.0);
 }
 
 TEST(MrclamLoader, InsertsPosesAtMeasurementTimes) {

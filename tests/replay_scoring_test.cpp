@@ -10,6 +10,7 @@
 #include <limits>
 #include <memory>
 #include <sstream>
+#include <tuple>
 
 #include "ocslam/core/angles.h"
 #include "ocslam/core/input_error.h"
@@ -280,6 +281,39 @@ TEST(FailedRuns, FejAndOcEkfOnMrclam7AreCaughtAndReportedNotAveraged) {
   EXPECT_TRUE(ukf.report.scored);
   EXPECT_LT(ukf.report.errors.robot_position_rmse_m, 1.0);
 }
+
+// Issue 14's "every robot 1-5 replayed by every estimator without an abort" (docs/datasets.md,
+// "Table III on MRCLAM"), on both MRCLAM folders with KNOWN landmarks as Table III gives them:
+// every run ends either healthy with a finite final state, or flagged with its step and reason.
+// One case per folder and robot, so that ctest runs them in parallel.
+class MrclamEveryEstimator : public ::testing::TestWithParam<std::tuple<const char*, int>> {};
+
+TEST_P(MrclamEveryEstimator, ReplaysWithoutAnAbort) {
+  const auto [dataset, robot] = GetParam();
+  if (!testing::datasetAvailable(dataset)) GTEST_SKIP() << dataset << " is absent";
+  io::MrclamOptions opt;
+  opt.robot = robot;
+  opt.known_subjects = {6, 9, 16, 19};
+  const core::Recording rec = io::loadMrclam(testing::datasetsDir() + "/" + dataset, opt);
+  for (const char* name : {"std-ekf", "fej-ekf", "oc-ekf", "std-ukf", "oc-ukf"}) {
+    SCOPED_TRACE(name);
+    replay::EstimatorRun run;
+    ASSERT_NO_THROW(run = replay::runAndScore(rec, name, {}));
+    if (run.report.failure_step >= 0) {
+      EXPECT_FALSE(run.report.failure_reason.empty());
+      EXPECT_FALSE(run.report.scored);
+      std::printf("%s robot %d %s: failed at step %d (%s)\n", dataset, robot, name,
+                  run.report.failure_step, run.report.failure_reason.c_str());
+    } else {
+      EXPECT_TRUE(run.report.final_pose.allFinite());
+      EXPECT_EQ(run.report.scored, rec.hasTruth());
+    }
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Robots, MrclamEveryEstimator,
+                         ::testing::Combine(::testing::Values("mrclam7", "mrclam1"),
+                                            ::testing::Range(1, 6)));
 
 TEST(ValueRangeEdges, NoAppAbortsAndEveryPrintedNumberIsFiniteOrFlagged) {
   struct Edge {
