@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # tools/table3.sh [--datasets DIR] [--out DIR] [--known LIST] [--known-for NAME=LIST]
-#                 [--filters LIST] [--isam] [--robots LIST] [--jobs N] [FOLDER...]
+#                 [--filters LIST] [--isam] [--robots LIST] [--jobs N] [--no-plots] [FOLDER...]
 #
 # The paper's Table III on real indoor data (docs/datasets.md, "Table III on MRCLAM"): for every
 # MRCLAM folder (default: DIR/mrclam7 and DIR/mrclam1) and every robot 1-5,
