@@ -144,32 +144,27 @@ void NormalEquations::addFactor(int f, int rows, const double* Ja, const double*
   // A constant first variable: the slots swapped a and b; so do the Jacobians.
   if (s.swapped) std::swap(Ja, Jb);
   const int a = s.a, bb = s.b;
-  const int da = block_dim_[a], ca = block_col_[a];
   double* H = Hx_.data();
-  for (int k = 0; k < da; ++k) {
-    double* col = H + Hp_[ca + k] + s.aa;
-    for (int r = 0; !gradient_only && r <= k; ++r) {
+  // A variable's diagonal block J^T J (upper triangle, at `offset` in its columns) and J^T b.
+  const auto addDiagonal = [&](int var, const double* J, int offset) {
+    const int d = block_dim_[var], c = block_col_[var];
+    for (int k = 0; k < d; ++k) {
+      double* col = H + Hp_[c + k] + offset;
+      for (int r = 0; !gradient_only && r <= k; ++r) {
+        double acc = 0.0;
+        for (int i = 0; i < rows; ++i) acc += J[i * d + r] * J[i * d + k];
+        col[r] += acc;
+      }
       double acc = 0.0;
-      for (int i = 0; i < rows; ++i) acc += Ja[i * da + r] * Ja[i * da + k];
-      col[r] += acc;
+      for (int i = 0; i < rows; ++i) acc += J[i * d + k] * b[i];
+      g_(c + k) += acc;
     }
-    double acc = 0.0;
-    for (int i = 0; i < rows; ++i) acc += Ja[i * da + k] * b[i];
-    g_(ca + k) += acc;
-  }
+  };
+  addDiagonal(a, Ja, s.aa);
   if (bb < 0) return;
+  addDiagonal(bb, Jb, s.bb);
+  const int da = block_dim_[a], ca = block_col_[a];
   const int db = block_dim_[bb], cb = block_col_[bb];
-  for (int k = 0; k < db; ++k) {
-    double* col = H + Hp_[cb + k] + s.bb;
-    for (int r = 0; !gradient_only && r <= k; ++r) {
-      double acc = 0.0;
-      for (int i = 0; i < rows; ++i) acc += Jb[i * db + r] * Jb[i * db + k];
-      col[r] += acc;
-    }
-    double acc = 0.0;
-    for (int i = 0; i < rows; ++i) acc += Jb[i * db + k] * b[i];
-    g_(cb + k) += acc;
-  }
   if (gradient_only) return;
   // The off-diagonal block: rows of the earlier block, columns of the later one.
   const double* Jlo = s.a_first ? Ja : Jb;
