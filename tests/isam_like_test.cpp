@@ -388,10 +388,11 @@ TEST(IsamLike, KnownLandmarksAreNotPriorsUnlessAsked) {
     return Eigen::Vector3d(est.state().robot());
   };
   batch::IsamLikeOptions plain;
-  EXPECT_EQ(finalPose(with_known, plain), finalPose(without_known, plain));
+  // The same problem: equal up to the solve's rounding floor (about 1e-9 m, docs/estimators.md).
+  EXPECT_LT((finalPose(with_known, plain) - finalPose(without_known, plain)).norm(), 1e-7);
   batch::IsamLikeOptions priors;
   priors.use_known_priors = true;
-  EXPECT_GT((finalPose(with_known, priors) - finalPose(without_known, priors)).norm(), 1e-6);
+  EXPECT_GT((finalPose(with_known, priors) - finalPose(without_known, priors)).norm(), 1e-4);
 }
 
 TEST(IsamLike, StateCovarianceIsTheMarginalRecoveredFromR) {

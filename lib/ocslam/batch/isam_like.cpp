@@ -661,7 +661,21 @@ bool IsamLike::gaussNewton() {
   // The factor as R (lin its linearisation point), with d set so that R's solution is the
   // estimate lin [+] delta.
   auto keepFactor = [&]() {
-    if (cholesky && !g.normal.exportFactor(tail_start, &g.R)) return false;
+    if (cholesky && keepQrFactor()) {
+      // One QR of J at the last factorisation's point, lin (the same R^T R as the Cholesky's,
+      // without its squared condition number): R's solution is still lin [+] delta.
+      const std::vector<double> estimate = g.storage;
+      std::copy(g.lin.begin(), g.lin.end(), g.storage.begin());
+      cholesky = false;
+      double unused = 0.0;
+      const bool ok = linearize(&unused, true);
+      g.storage = estimate;
+      if (!ok) return false;
+      J.setFromTriplets(triplets.begin(), triplets.end());
+      if (!g.R.factorize(J, b, tail_start)) return false;
+    } else if (cholesky && !g.normal.exportFactor(tail_start, &g.R)) {
+      return false;
+    }
     g.R.setSolution(g.delta);
     return true;
   };
@@ -816,8 +830,10 @@ bool IsamLike::useCholesky() const {
     case IsamFactorization::kQr:
       return false;
     case IsamFactorization::kCholesky:
+    case IsamFactorization::kCholeskyThenQr:
       // Even with the stiff lateral sigma (docs/estimators.md): the estimate still converges
-      // to the batch MAP, but the factor's rounding (eps cond(J)^2) reaches the marginals.
+      // to the batch MAP, but the factor's rounding (eps cond(J)^2) reaches the marginals
+      // unless the kept factor is a QR.
       return true;
     case IsamFactorization::kAuto:
     default:
@@ -825,6 +841,10 @@ bool IsamLike::useCholesky() const {
       // With no stiff direction J^T J is well conditioned and its Cholesky much cheaper.
       return !graph_->any_degenerate;
   }
+}
+
+bool IsamLike::keepQrFactor() const {
+  return isam_.factorization == IsamFactorization::kCholeskyThenQr && graph_->any_degenerate;
 }
 
 Eigen::Matrix3d IsamLike::newestPoseMarginalFromFactor() const {

@@ -40,10 +40,14 @@ namespace ocslam::batch {
 
 /// How a batch step factorises the relinearised J (batch/sparse_sqrt_information.h).
 enum class IsamFactorization {
-  kAuto,      ///< Cholesky of J^T J when no odometry factor has a stiff direction, else QR of J
+  kAuto,      ///< every iteration by Cholesky of J^T J with no stiff odometry direction, else by QR
   kQr,        ///< always the QR of J
   kCholesky,  ///< always the Cholesky of J^T J (QR only where it is not PD): faster, but with a
               ///< stiff direction its rounding reaches the marginals (docs/estimators.md)
+  /// The Gauss-Newton iterations by Cholesky of J^T J, then, when an odometry factor has a stiff
+  /// direction, one QR of J at the converged linearisation for the factor that is kept (the
+  /// marginals' accuracy of kQr at fewer QR factorisations).
+  kCholeskyThenQr,
 };
 
 struct IsamLikeOptions {
@@ -60,7 +64,7 @@ struct IsamLikeOptions {
   /// Batch step also when the tail of R (batch/sparse_sqrt_information.h) has more than
   /// fill_factor times the non-zeros it had after the last batch step (<= 0: never).
   double fill_factor = 0.0;
-  IsamFactorization factorization = IsamFactorization::kAuto;
+  IsamFactorization factorization = IsamFactorization::kCholeskyThenQr;
   int gauss_newton_iterations = 20;  ///< per batch step, before falling back to Ceres
   /// Gauss-Newton has converged when no step component exceeds step_tolerance (m, rad), or
   /// when after a step below stall_step the cost no longer falls (its rounding floor).
@@ -145,6 +149,8 @@ class IsamLike final : public estimators::Estimator {
   bool gaussNewton();
   /// Whether batch steps factorise by Cholesky of J^T J (IsamFactorization).
   bool useCholesky() const;
+  /// Whether the factor kept at the end of a batch step is the QR of J (IsamFactorization).
+  bool keepQrFactor() const;
   void recoverCovariance();
 
   IsamLikeOptions isam_;
