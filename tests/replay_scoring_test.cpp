@@ -316,7 +316,11 @@ TEST_P(MrclamEveryEstimator, ReplaysWithoutAnAbort) {
 
 INSTANTIATE_TEST_SUITE_P(Robots, MrclamEveryEstimator,
                          ::testing::Combine(::testing::Values("mrclam7", "mrclam1"),
-                                            ::testing::Range(1, 6)));
+                                            ::testing::Range(1, 6)),
+                         [](const ::testing::TestParamInfo<std::tuple<const char*, int>>& info) {
+                           return std::string(std::get<0>(info.param)) + "_robot" +
+                                  std::to_string(std::get<1>(info.param));
+                         });
 
 TEST(ValueRangeEdges, NoAppAbortsAndEveryPrintedNumberIsFiniteOrFlagged) {
   struct Edge {

@@ -46,7 +46,8 @@ enum class IsamFactorization {
               ///< stiff direction its rounding reaches the marginals (docs/estimators.md)
   /// The Gauss-Newton iterations by Cholesky of J^T J, then, when an odometry factor has a stiff
   /// direction, one QR of J at the converged linearisation for the factor that is kept (the
-  /// marginals' accuracy of kQr at fewer QR factorisations).
+  /// marginals' accuracy of kQr at fewer QR factorisations). Faster, but on stiff problems
+  /// repeated runs differ at the solve's rounding floor (docs/estimators.md): not the default.
   kCholeskyThenQr,
 };
 
@@ -64,7 +65,7 @@ struct IsamLikeOptions {
   /// Batch step also when the tail of R (batch/sparse_sqrt_information.h) has more than
   /// fill_factor times the non-zeros it had after the last batch step (<= 0: never).
   double fill_factor = 0.0;
-  IsamFactorization factorization = IsamFactorization::kCholeskyThenQr;
+  IsamFactorization factorization = IsamFactorization::kAuto;
   int gauss_newton_iterations = 20;  ///< per batch step, before falling back to Ceres
   /// Gauss-Newton has converged when no step component exceeds step_tolerance (m, rad), or
   /// when after a step below stall_step the cost no longer falls (its rounding floor).
