@@ -115,7 +115,7 @@ TEST(SqrtInformation, GivensOnAnEmptyFactorIsAQrOfTheRows) {
     R.addRow(r.cols.data(), r.vals.data(), static_cast<int>(r.cols.size()), r.rhs);
   Eigen::VectorXd b;
   const Eigen::MatrixXd A = dense(rows, n, &b);
-  const Eigen::MatrixXd T = R.tailBlock();
+  const Eigen::MatrixXd T = R.trailingFactor(0);
   const Eigen::MatrixXd RtR = T.transpose() * T;  // R^T R = A^T A
   EXPECT_LT((RtR - A.transpose() * A).norm(), 1e-10 * (A.transpose() * A).norm());
   EXPECT_EQ(R.nonZeros(), n * (n + 1) / 2);
@@ -156,6 +156,162 @@ TEST(SqrtInformation, SolveNormalAndSetSolutionAgreeWithTheDenseNormalEquations)
   Eigen::VectorXd y = Eigen::VectorXd::Zero(n);
   R.solveAll(&y);
   EXPECT_LT((y - x_ref).cwiseAbs().maxCoeff(), 1e-10 * x_ref.cwiseAbs().maxCoeff());
+}
+
+// The smoother's use of the tail: a factor whose tail is one chain group (the newest pose) and
+// the block (landmarks); then poses enter as chain groups before the block, with odometry rows
+// on the last group and the new one and measurement rows on the last group and a landmark,
+// and landmarks enter at the block's end. Checked against the dense least-squares solution
+// and marginals, for the QR and the Cholesky factorisations.
+void chainThenBlock(bool normal) {
+  std::mt19937 rng(17);
+  std::normal_distribution<double> v(0.0, 1.0);
+  // Columns 0-8: three older poses (head), 9-11: the newest pose (chain), 12-19: 4 landmarks.
+  const int n0 = 20, tail_start = 9, chain = 3;
+  std::vector<Row> rows;
+  for (int i = 0; i < n0; ++i) rows.push_back({{i}, {1.0 + 0.25 * (i % 5)}, 0.1 * i});
+  auto randomOn = [&](std::vector<int> cols) {
+    Row r;
+    for (int c : cols) {
+      r.cols.push_back(c);
+      r.vals.push_back(v(rng));
+    }
+    r.rhs = v(rng);
+    return r;
+  };
+  for (int k = 0; k < 3; ++k)  // odometry between the poses 0-3
+    for (int i = 0; i < 3; ++i) rows.push_back(randomOn({3 * k, 3 * k + 1, 3 * k + 2, 3 * k + 3}));
+  for (int l = 0; l < 4; ++l)  // every pose sees landmarks l and l + 1 (mod 4)
+    for (int k = 0; k < 4; ++k)
+      rows.push_back(randomOn({3 * k, 3 * k + 2, 12 + 2 * ((l + k) % 4), 13 + 2 * ((l + k) % 4)}));
+  Eigen::VectorXd b;
+  const Eigen::MatrixXd A0 = dense(rows, n0, &b);
+  batch::SqrtInformation R;
+  ASSERT_TRUE(normal ? R.factorizeNormal(A0.sparseView(), b, tail_start, chain)
+                     : R.factorize(A0.sparseView(), b, tail_start, chain));
+  ASSERT_EQ(R.chainGroups(), 1);
+  ASSERT_EQ(R.blockSize(), 8);
+  int newest = tail_start, n = n0;
+  std::vector<int> landmarks = {12, 14, 16, 18};
+  for (int step = 0; step < 6; ++step) {
+    const int pose = R.addColumns(3, batch::SqrtInformation::Part::kChain);
+    ASSERT_EQ(pose, n);
+    n += 3;
+    for (int i = 0; i < 3; ++i) {
+      Row r = randomOn({newest, newest + 1, newest + 2, pose, pose + 1, pose + 2});
+      r.vals[3 + i] += 3.0;  // a well-conditioned odometry block on the new pose
+      rows.push_back(r);
+      R.addRow(r.cols.data(), r.vals.data(), static_cast<int>(r.cols.size()), r.rhs);
+    }
+    newest = pose;
+    if (step % 2 == 1) {  // a new landmark, initialised by two rows on it
+      const int l = R.addColumns(2, batch::SqrtInformation::Part::kBlock);
+      n += 2;
+      landmarks.push_back(l);
+      for (int i = 0; i < 2; ++i) {
+        Row r = randomOn({newest, newest + 1, newest + 2, l, l + 1});
+        r.vals[3 + i] += 2.0;
+        rows.push_back(r);
+        R.addRow(r.cols.data(), r.vals.data(), static_cast<int>(r.cols.size()), r.rhs);
+      }
+    }
+    for (int m = 0; m < 2; ++m) {  // measurements of two existing landmarks
+      const int l = landmarks[(step + 3 * m) % landmarks.size()];
+      for (int i = 0; i < 2; ++i) {
+        Row r = randomOn({newest, newest + 1, newest + 2, l, l + 1});
+        rows.push_back(r);
+        R.addRow(r.cols.data(), r.vals.data(), static_cast<int>(r.cols.size()), r.rhs);
+      }
+    }
+  }
+  ASSERT_EQ(R.size(), n);
+  EXPECT_EQ(R.chainGroups(), 7);
+  const Eigen::MatrixXd A = dense(rows, n, &b);
+  const Eigen::MatrixXd H = A.transpose() * A;
+  const Eigen::VectorXd x_ref = H.ldlt().solve(A.transpose() * b);
+  Eigen::VectorXd x = Eigen::VectorXd::Zero(n);
+  R.solveAll(&x);
+  EXPECT_LT((x - x_ref).cwiseAbs().maxCoeff(), 1e-9);
+  Eigen::VectorXd t = Eigen::VectorXd::Zero(n);
+  R.solveTail(&t);
+  EXPECT_LT((t.tail(n - tail_start) - x_ref.tail(n - tail_start)).cwiseAbs().maxCoeff(), 1e-9);
+  // The newest pose alone from its rows and the block's solution.
+  Eigen::VectorXd y = x_ref;
+  y.segment<3>(newest).setZero();
+  R.solveNewestGroup(&y);
+  EXPECT_LT((y.segment<3>(newest) - x_ref.segment<3>(newest)).cwiseAbs().maxCoeff(), 1e-9);
+  // The joint marginal of [newest pose; landmarks], R's trailing rows, in their order.
+  const Eigen::MatrixXd Sigma = H.inverse();
+  std::vector<int> cols;
+  const Eigen::MatrixXd S = batch::recoverTrailingCovariance(R, newest, &cols);
+  ASSERT_EQ(cols.size(), 3u + 2u * landmarks.size());
+  for (int c = 0; c < 3; ++c) EXPECT_EQ(cols[c], newest + c);
+  for (std::size_t i = 0; i < cols.size(); ++i)
+    for (std::size_t j = 0; j < cols.size(); ++j)
+      EXPECT_NEAR(S(i, j), Sigma(cols[i], cols[j]), 1e-9 * Sigma.norm()) << i << " " << j;
+  // R^T R = H over the whole tail, chain groups included.
+  const Eigen::MatrixXd T = R.trailingFactor(tail_start, &cols);
+  ASSERT_EQ(static_cast<int>(cols.size()), n - tail_start);
+  Eigen::MatrixXd H_tail_schur = Sigma(cols, cols).inverse();  // the tail's marginal information
+  EXPECT_LT((T.transpose() * T - H_tail_schur).norm(), 1e-8 * H_tail_schur.norm());
+  // solveNormal and setSolution over the chain and the block.
+  const Eigen::VectorXd grad = Eigen::VectorXd::LinSpaced(n, -1.0, 1.0);
+  Eigen::VectorXd z;
+  R.solveNormal(grad, &z);
+  const Eigen::VectorXd z_ref = H.ldlt().solve(grad);
+  EXPECT_LT((z - z_ref).cwiseAbs().maxCoeff(), 1e-9 * z_ref.cwiseAbs().maxCoeff());
+  R.setSolution(z_ref);
+  Eigen::VectorXd w = Eigen::VectorXd::Zero(n);
+  R.solveAll(&w);
+  EXPECT_LT((w - z_ref).cwiseAbs().maxCoeff(), 1e-9 * z_ref.cwiseAbs().maxCoeff());
+  // A row on two chain groups that are not adjacent, or on the head, is refused; the first
+  // column of a trailing factor must start a group.
+  const int far[2] = {tail_start, newest};
+  const double vals[2] = {1.0, 1.0};
+  EXPECT_THROW(R.addRow(far, vals, 2, 0.0), std::logic_error);
+  const int head = 0;
+  EXPECT_THROW(R.addRow(&head, vals, 1, 0.0), std::logic_error);
+  EXPECT_THROW(R.trailingFactor(newest + 1), std::logic_error);
+}
+
+TEST(SqrtInformation, PosesEnterAsChainGroupsBeforeTheLandmarkBlock) { chainThenBlock(false); }
+
+TEST(SqrtInformation, ChainGroupsAfterACholeskyFactorGiveTheSameSolution) { chainThenBlock(true); }
+
+TEST(SqrtInformation, ARowOnTheNewestPoseCostsTheSameWhateverTheChainLength) {
+  // A measurement row on the newest pose and a landmark meets only the newest group's rows and
+  // the block: the chain rows of older poses keep their entries (none of them changes).
+  batch::SqrtInformation R;
+  R.addColumns(3, batch::SqrtInformation::Part::kChain);
+  const int l = R.addColumns(2, batch::SqrtInformation::Part::kBlock);
+  std::vector<int> poses = {0};
+  for (int c = 0; c < 5; ++c) {
+    const double one = 1.0;
+    R.addRow(&c, &one, 1, 0.0);  // priors on the first pose and the landmark
+  }
+  for (int k = 0; k < 40; ++k) {
+    const int p = R.addColumns(3, batch::SqrtInformation::Part::kChain);
+    for (int i = 0; i < 3; ++i) {
+      const int cols[2] = {poses.back() + i, p + i};
+      const double vals[2] = {-1.0, 1.0};
+      R.addRow(cols, vals, 2, 0.1);
+    }
+    poses.push_back(p);
+    const int cols[3] = {p, l, l + 1};
+    const double vals[3] = {0.5, 1.0, -0.3};
+    R.addRow(cols, vals, 3, 0.2);
+  }
+  const Eigen::MatrixXd before = R.trailingFactor(0);
+  const int cols[3] = {poses.back(), l, l + 1};
+  const double vals[3] = {0.7, 0.2, 1.0};
+  R.addRow(cols, vals, 3, -0.1);
+  const Eigen::MatrixXd after = R.trailingFactor(0);
+  const int older = 3 * (static_cast<int>(poses.size()) - 1);  // rows of every older pose
+  EXPECT_EQ((after.topRows(older) - before.topRows(older)).cwiseAbs().maxCoeff(), 0.0);
+  EXPECT_GT((after.bottomRows(5) - before.bottomRows(5)).cwiseAbs().maxCoeff(), 0.0);
+  // Structural non-zeros: 3 rows per pose over its group, the next and the block.
+  EXPECT_EQ(R.tailNonZeros(), R.nonZeros());
+  EXPECT_LT(R.tailNonZeros(), 41LL * 3 * (6 + 2) + 3);
 }
 
 TEST(NormalEquations, AssembledBlocksFactorAndSolveAsTheDenseNormalEquations) {
@@ -201,7 +357,7 @@ TEST(NormalEquations, AssembledBlocksFactorAndSolveAsTheDenseNormalEquations) {
   // The exported R: R^T R = H, its solution H^-1 g, and its tail's marginal the inverse's.
   batch::SqrtInformation R;
   const int tail_start = col[3];
-  ASSERT_TRUE(ne.exportFactor(tail_start, &R));
+  ASSERT_TRUE(ne.exportFactor(tail_start, 0, &R));
   Eigen::VectorXd y = Eigen::VectorXd::Zero(n);
   R.solveAll(&y);
   EXPECT_LT((y - x_ref).cwiseAbs().maxCoeff(), 1e-10 * x_ref.cwiseAbs().maxCoeff());

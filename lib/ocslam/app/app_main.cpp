@@ -9,6 +9,7 @@
 #include <iostream>
 
 #include "ocslam/app/plot.h"
+#include "ocslam/core/heap_policy.h"
 #include "ocslam/core/input_error.h"
 #include "ocslam/io/atomic_file.h"
 
@@ -43,6 +44,7 @@ void logWritten(const std::vector<std::string>& paths) {
 }
 
 int runMain(const std::string& app_name, const std::function<int()>& body) {
+  core::retainFreedMemory();
   std::signal(SIGINT, onSignal);
   std::signal(SIGTERM, onSignal);
   std::signal(SIGHUP, onSignal);

@@ -20,7 +20,8 @@ struct UsageError : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-/// Installs the signal handlers, runs `body` and maps exceptions to exit statuses:
+/// Sets the heap policy (core/heap_policy.h), installs the signal handlers, runs `body` and maps
+/// exceptions to exit statuses:
 /// core::InputError, UsageError, std::invalid_argument and Boost.Program_options errors -> 2
 /// with the message; any other std::logic_error (a broken invariant: a bug) -> 3, said to be an
 /// internal error; anything else (std::runtime_error: files, devices, the solver) -> 1.

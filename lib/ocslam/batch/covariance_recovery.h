@@ -8,19 +8,23 @@
 //   Sigma_ij = -(1 / R_ii) sum_{k > i, R_ik != 0} R_ik Sigma_kj          (i < j),
 //
 // so an entry needs only entries of later rows at R's sparsity. The marginal of a trailing set
-// of columns [first, n) therefore needs R's rows and columns >= first alone: it is the inverse
-// of the Schur complement R_22^T R_22 of the leading block. The smoother orders what it must
-// report (landmarks, newest pose) last, so that block is all it ever recovers.
+// of columns (in R's elimination order) therefore needs R's rows and columns from the first of
+// them on alone: it is the inverse of the Schur complement R_22^T R_22 of the leading block.
+// The smoother orders what it must report (newest pose, landmarks) last, so that block is all
+// it ever recovers.
 
 #include <Eigen/Core>
+#include <vector>
 
 #include "ocslam/batch/sparse_sqrt_information.h"
 
 namespace ocslam::batch {
 
-/// The joint marginal covariance of columns [first, R.size()), first >= R.tailStart(), by the
-/// recursion above (every entry computed once, from the last column backwards). Returns a
-/// (size - first) square symmetric matrix.
-Eigen::MatrixXd recoverTrailingCovariance(const SqrtInformation& R, int first);
+/// The joint marginal covariance of the columns from `first` to the end of R's elimination order
+/// (SqrtInformation::trailingFactor: `first` a chain group's first column or a block column),
+/// by the recursion above (every entry computed once, from the last column backwards). Returns
+/// a symmetric matrix in that order and, if `columns`, the id of each of its columns.
+Eigen::MatrixXd recoverTrailingCovariance(const SqrtInformation& R, int first,
+                                          std::vector<int>* columns = nullptr);
 
 }  // namespace ocslam::batch

@@ -92,7 +92,10 @@ struct IsamLike::Graph {
     std::copy(x, x + dim, storage.data() + var.offset);
     std::copy(x, x + dim, lin.data() + var.offset);
     if (!constant) {
-      var.col = R.addColumns(dim);
+      // A pose enters as a new chain group (after the last pose, before the landmarks), a
+      // landmark at the end of the block (batch/sparse_sqrt_information.h).
+      var.col = R.addColumns(
+          dim, dim == 3 ? SqrtInformation::Part::kChain : SqrtInformation::Part::kBlock);
       if (delta.size() < R.size()) {  // geometric growth, as R's own d
         Eigen::VectorXd grown =
             Eigen::VectorXd::Zero(std::max<Eigen::Index>(R.size(), 2 * delta.size()));
@@ -200,7 +203,7 @@ struct IsamLike::Graph {
     if (var.col < 0) return;
     const double* l = lin.data() + var.offset;
     for (int c = 0; c < var.dim; ++c) delta(var.col + c) = x[c] - l[c];
-    if (var.dim == 3) delta(var.col + 2) = core::wrapAngle(x[2] - l[2]);
+    if (var.dim == 3) delta(var.col + 2) = core::wrapAngle(delta(var.col + 2));
   }
 
   /// estimate of variable v = lin [+] delta (the pose manifold's Plus, heading wrapped).
@@ -316,7 +319,13 @@ void IsamLike::propagate(const ControlVec& o, const ControlCov& Q, double dt) {
   }
   g.eliminate(g.factors[f], l);
   isam_counters_.givens_rows += 3;
-  g.R.solveLast(3, &g.delta);
+  // The newest pose by back substitution of its rows, with the landmarks' solution, which the
+  // odometry row does not change: the state's (the Kalman form of the same rows keeps them R's).
+  for (int s = 0; s < state_.landmarkCount(); ++s) {
+    const Eigen::Vector2d p_L = state_.landmark(s);
+    g.setEstimate(g.landmark_var[s], p_L.data());
+  }
+  g.R.solveNewestGroup(&g.delta);
   ++isam_counters_.back_substitutions;
   g.applyDelta(vj);
   isam_counters_.max_tail = std::max(isam_counters_.max_tail, g.R.tailSize());
@@ -349,10 +358,9 @@ void IsamLike::propagate(const ControlVec& o, const ControlCov& Q, double dt) {
   const bool periodic = counted_steps_ >= isam_.batch_every ||
                         step_ - isam_counters_.last_batch_step >= isam_.max_period;
   const long long at_factorization = g.R.tailNonZerosAtFactorization();
-  const long long tail = static_cast<long long>(g.R.tailSize()) * (g.R.tailSize() + 1) / 2;
-  const bool fill =
-      isam_.fill_factor > 0 && at_factorization > 0 &&
-      static_cast<double>(tail) > isam_.fill_factor * static_cast<double>(at_factorization);
+  const bool fill = isam_.fill_factor > 0 && at_factorization > 0 &&
+                    static_cast<double>(g.R.tailNonZeros()) >
+                        isam_.fill_factor * static_cast<double>(at_factorization);
   if (periodic || fill) {
     if (!periodic) ++isam_counters_.fill_batch_steps;
     counted_steps_ = 0;
@@ -516,9 +524,11 @@ void IsamLike::batchStep() {
 
 bool IsamLike::gaussNewton() {
   Graph& g = *graph_;
-  // The ordering (iSAM's: COLAMD on the variable blocks, landmarks and the newest pose last):
-  // CCOLAMD over the factor-by-variable block pattern with three constraint sets, the older
-  // poses (0), the landmarks (1) and the newest pose (2), each ordered by fill within its set.
+  // The ordering (iSAM's: COLAMD on the variable blocks, the newest pose and the landmarks
+  // last): CCOLAMD over the factor-by-variable block pattern with three constraint sets, the
+  // older poses (0), the newest pose (1) and the landmarks (2), each ordered by fill within its
+  // set. The newest pose is R's one chain group, the landmarks its block: the poses added until
+  // the next batch step enter between them (batch/sparse_sqrt_information.h).
   std::vector<int> free_vars;
   std::vector<int> block_of(g.vars.size(), -1);
   for (std::size_t v = 0; v < g.vars.size(); ++v)
@@ -549,7 +559,7 @@ bool IsamLike::gaussNewton() {
   const int newest = g.pose_var.back();
   for (int c = 0; c < nblocks; ++c) {
     const int v = free_vars[c];
-    cmember[c] = v == newest ? 2 : g.isPose(v) ? 0 : 1;
+    cmember[c] = v == newest ? 1 : g.isPose(v) ? 0 : 2;
   }
   double knobs[CCOLAMD_KNOBS];
   int stats[CCOLAMD_STATS];
@@ -573,6 +583,9 @@ bool IsamLike::gaussNewton() {
     col += g.vars[v].dim;
   }
   const int ncols = col;
+  const int chain_columns = g.vars[newest].col >= 0 ? g.vars[newest].dim : 0;
+  if (chain_columns > 0 && g.vars[newest].col != tail_start)
+    throw std::logic_error("isam-like: the newest pose is not the first tail column");
   int rows = 0;
   for (const auto& f : g.factors) rows += f.rows;
 
@@ -653,7 +666,7 @@ bool IsamLike::gaussNewton() {
       if (!linearize(cost, true)) return false;
     }
     J.setFromTriplets(triplets.begin(), triplets.end());
-    if (!g.R.factorize(J, b, tail_start)) return false;
+    if (!g.R.factorize(J, b, tail_start, chain_columns)) return false;
     g.delta.setZero(ncols);
     g.R.solveAll(&g.delta);
     return g.delta.allFinite();
@@ -672,8 +685,8 @@ bool IsamLike::gaussNewton() {
       g.storage = estimate;
       if (!ok) return false;
       J.setFromTriplets(triplets.begin(), triplets.end());
-      if (!g.R.factorize(J, b, tail_start)) return false;
-    } else if (cholesky && !g.normal.exportFactor(tail_start, &g.R)) {
+      if (!g.R.factorize(J, b, tail_start, chain_columns)) return false;
+    } else if (cholesky && !g.normal.exportFactor(tail_start, chain_columns, &g.R)) {
       return false;
     }
     g.R.setSolution(g.delta);
@@ -850,7 +863,7 @@ bool IsamLike::keepQrFactor() const {
 Eigen::Matrix3d IsamLike::newestPoseMarginalFromFactor() const {
   const Graph& g = *graph_;
   if (g.vars[g.pose_var.back()].col < 0) return Eigen::Matrix3d::Zero();  // pose 0 held
-  // Its columns and those after it: the landmarks initialised since it entered (few).
+  // Its rows and the block's: the trailing part of R's elimination order.
   return recoverTrailingCovariance(g.R, g.vars[g.pose_var.back()].col).topLeftCorner<3, 3>();
 }
 
@@ -861,20 +874,24 @@ Eigen::MatrixXd IsamLike::tailMarginalFromFactor() const {
 void IsamLike::recoverCovariance() {
   // The joint marginal of [newest pose; landmarks]: exactly R's tail after a batch step.
   Graph& g = *graph_;
-  const int first = g.R.tailStart();
-  const Eigen::MatrixXd S = recoverTrailingCovariance(g.R, first);
+  if (g.R.tailSize() == 0) return;
+  std::vector<int> columns;
+  const Eigen::MatrixXd S = recoverTrailingCovariance(g.R, g.R.tailStart(), &columns);
   if (!S.allFinite()) {
     ++isam_counters_.covariance_failures;
     return;
   }
-  // State index of every tail column.
-  std::vector<int> index(S.rows(), -1);
+  // State index of every tail column (by its id).
+  std::vector<int> index_of(g.R.size(), -1);
   const int newest = g.pose_var.back();
-  for (int c = 0; c < 3; ++c) index[g.vars[newest].col + c - first] = c;
+  if (g.vars[newest].col >= 0)
+    for (int c = 0; c < 3; ++c) index_of[g.vars[newest].col + c] = c;
   for (int s = 0; s < state_.landmarkCount(); ++s) {
-    const int col = g.vars[g.landmark_var[s]].col - first;
-    for (int c = 0; c < 2; ++c) index[col + c] = SlamState::index(s) + c;
+    const int col = g.vars[g.landmark_var[s]].col;
+    for (int c = 0; c < 2; ++c) index_of[col + c] = SlamState::index(s) + c;
   }
+  std::vector<int> index(S.rows(), -1);
+  for (int i = 0; i < S.rows(); ++i) index[i] = index_of[columns[i]];
   auto P = state_.cov();
   for (int i = 0; i < S.rows(); ++i)
     for (int j = 0; j < S.cols(); ++j)

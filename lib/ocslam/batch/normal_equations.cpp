@@ -209,13 +209,13 @@ void NormalEquations::solve(Eigen::VectorXd* delta) {
   if (!solveWith(g_, delta->data())) delta->setConstant(std::numeric_limits<double>::quiet_NaN());
 }
 
-bool NormalEquations::exportFactor(int tail_start, SqrtInformation* R) {
+bool NormalEquations::exportFactor(int tail_start, int chain_columns, SqrtInformation* R) {
   cholmod_common& cc = cm_->cc;
   cholmod_factor* L = cm_->L;
   if (L == nullptr || L->minor != static_cast<std::size_t>(n_)) return false;
   // Simplicial, packed, monotonic LL^T: column j (diagonal first) is row j of R = L^T.
   if (!cholmod_l_change_factor(CHOLMOD_REAL, 1, 0, 1, 1, L, &cc)) return false;
-  return R->setFromCholesky(n_, tail_start, static_cast<const long*>(L->p),
+  return R->setFromCholesky(n_, tail_start, chain_columns, static_cast<const long*>(L->p),
                             static_cast<const long*>(L->i), static_cast<const double*>(L->x), g_);
 }
 

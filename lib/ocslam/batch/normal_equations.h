@@ -49,8 +49,9 @@ class NormalEquations {
   bool factorize();
   /// delta = H^-1 g from the last factorisation (delta sized to the columns).
   void solve(Eigen::VectorXd* delta);
-  /// R = L^T and d = L^-1 g of the last factorisation into `R` (tail from tail_start).
-  bool exportFactor(int tail_start, SqrtInformation* R);
+  /// R = L^T and d = L^-1 g of the last factorisation into `R` (tail from tail_start, its
+  /// first chain_columns one chain group: SqrtInformation::factorize).
+  bool exportFactor(int tail_start, int chain_columns, SqrtInformation* R);
 
   int columns() const { return n_; }
   long long factorNonZeros() const;

@@ -4,30 +4,120 @@
 
 #include <SuiteSparseQR.hpp>
 #include <algorithm>
+#include <climits>
 #include <cmath>
 #include <stdexcept>
 
 namespace ocslam::batch {
 
+namespace {
+
+constexpr int kHead = INT_MIN;  // where_ of a head column
+
+/// The Givens rotation [c s; -s c] that zeroes b against a (whitened entries: no overflow).
+inline void givens(double a, double b, double* c, double* s) {
+  const double h = std::sqrt(a * a + b * b);
+  *c = a / h;
+  *s = b / h;
+}
+
+/// Applies [c s; -s c] to (r, w) over [0, count).
+inline void rotate(double c, double s, double* r, double* w, int count) {
+  for (int j = 0; j < count; ++j) {
+    const double rj = r[j], wj = w[j];
+    r[j] = c * rj + s * wj;
+    w[j] = c * wj - s * rj;
+  }
+}
+
+}  // namespace
+
 void SqrtInformation::clear() {
   n_ = 0;
   tail_start_ = 0;
   head_.resize(0, 0);
-  d_.resize(0);
+  where_.clear();
+  groups_.clear();
+  nc_ = 0;
+  chain_id_.clear();
+  chain_group_.clear();
+  nb_ = 0;
+  block_id_.clear();
   tail_nnz_at_factorization_ = 0;
 }
 
-void SqrtInformation::reserveTail(int t) {
-  if (T_.rows() >= t) return;
-  const int cap = std::max<int>(t, std::max<int>(16, 3 * static_cast<int>(T_.rows()) / 2));
-  RowMajorMatrix grown = RowMajorMatrix::Zero(cap, cap);
-  const int used = tailSize();
-  grown.topLeftCorner(used, used) = T_.topLeftCorner(used, used);
-  T_.swap(grown);
+void SqrtInformation::growD(int n) {
+  if (d_.size() >= n) return;
+  // Geometric growth: a step's new columns cost O(1), not O(n).
+  Eigen::VectorXd grown = Eigen::VectorXd::Zero(std::max<Eigen::Index>(n, 2 * d_.size()));
+  grown.head(d_.size()) = d_;
+  d_.swap(grown);
+}
+
+void SqrtInformation::reserveChain(int rows) {
+  if (chain_win_.rows() >= rows && chain_win_.cols() == kWindow) return;
+  const int cap = std::max<int>(rows, std::max<int>(16, 2 * static_cast<int>(chain_win_.rows())));
+  RowMajorMatrix win(cap, kWindow), blk(cap, block_.cols());
+  if (nc_ > 0) {
+    win.topRows(nc_) = chain_win_.topRows(nc_);
+    blk.topLeftCorner(nc_, nb_) = chain_block_.topLeftCorner(nc_, nb_);
+  }
+  chain_win_.swap(win);
+  chain_block_.swap(blk);
+}
+
+void SqrtInformation::reserveBlock(int cols) {
+  if (block_.cols() >= cols) return;
+  const int cap = std::max<int>(cols, std::max<int>(16, 3 * static_cast<int>(block_.cols()) / 2));
+  RowMajorMatrix blk(cap, cap), cb(chain_win_.rows(), cap);
+  if (nb_ > 0) blk.topLeftCorner(nb_, nb_) = block_.topLeftCorner(nb_, nb_);
+  if (nc_ > 0 && nb_ > 0) cb.topLeftCorner(nc_, nb_) = chain_block_.topLeftCorner(nc_, nb_);
+  block_.swap(blk);
+  chain_block_.swap(cb);
+  xb_.resize(cap);
+  wb_.resize(cap);
+}
+
+int SqrtInformation::windowWidth(int g) const {
+  const int next = g + 1 < static_cast<int>(groups_.size()) ? groups_[g + 1].dim : 0;
+  return groups_[g].dim + next;
+}
+
+void SqrtInformation::startFactor(int n, int tail_start, int chain_columns) {
+  if (chain_columns < 0 || chain_columns > 3 || chain_columns > n - tail_start)
+    throw std::invalid_argument("SqrtInformation: a chain group has 0 to 3 tail columns");
+  clear();
+  n_ = n;
+  tail_start_ = tail_start;
+  growD(n_);
+  d_.head(n_).setZero();
+  where_.assign(n_, kHead);
+  // Capacity first (nothing to copy: the factor is empty), then the sizes.
+  reserveBlock(n_ - tail_start_ - chain_columns);
+  reserveChain(chain_columns);
+  if (chain_columns > 0) {
+    groups_.push_back({0, chain_columns});
+    nc_ = chain_columns;
+  }
+  nb_ = n_ - tail_start_ - nc_;
+  for (int p = 0; p < nc_; ++p) {
+    chain_id_.push_back(tail_start_ + p);
+    chain_group_.push_back(0);
+    where_[tail_start_ + p] = -(p + 1);
+  }
+  for (int q = 0; q < nb_; ++q) {
+    block_id_.push_back(tail_start_ + nc_ + q);
+    where_[tail_start_ + nc_ + q] = q;
+  }
+  if (nc_ > 0) {
+    chain_win_.topRows(nc_).setZero();
+    chain_block_.topLeftCorner(nc_, nb_).setZero();
+  }
+  block_.topLeftCorner(nb_, nb_).setZero();
 }
 
 bool SqrtInformation::factorize(const Eigen::SparseMatrix<double>& J, const Eigen::VectorXd& b,
-                                int tail_start) {
+                                int tail_start, int chain_columns) {
   if (tail_start < 0 || tail_start > J.cols() || b.size() != J.rows())
     throw std::invalid_argument("SqrtInformation::factorize: inconsistent sizes");
   if (J.rows() < J.cols()) {
@@ -72,13 +162,13 @@ bool SqrtInformation::factorize(const Eigen::SparseMatrix<double>& J, const Eige
   const int n = static_cast<int>(A.cols());
   bool ok = C != nullptr && Rs != nullptr && E == nullptr && rank >= n;
   if (ok) {
-    startFactor(n, tail_start);
-    d_ = Eigen::Map<const Eigen::VectorXd>(static_cast<const double*>(C->x), n_);  // d = Q^T b
+    startFactor(n, tail_start, chain_columns);
+    d_.head(n_) = Eigen::Map<const Eigen::VectorXd>(static_cast<const double*>(C->x), n_);
     const Long* Rp = static_cast<const Long*>(Rs->p);
     const Long* Ri = static_cast<const Long*>(Rs->i);
     const double* Rx = static_cast<const double*>(Rs->x);
-    // Head rows (row-major, from triplets: linear in the non-zeros) and the dense tail,
-    // straight from R's columns.
+    // Head rows (row-major, from triplets: linear in the non-zeros); the tail's chain rows and
+    // block straight from R's columns.
     head_entries_.clear();
     int diagonals = 0;  // non-zero diagonal entries: all n of them for a full-rank R
     for (int j = 0; j < n_; ++j)
@@ -87,14 +177,20 @@ bool SqrtInformation::factorize(const Eigen::SparseMatrix<double>& J, const Eige
         if (i == j && Rx[k] != 0.0) ++diagonals;
         if (i < tail_start_) {
           head_entries_.emplace_back(i, j, Rx[k]);
+        } else if (i < tail_start_ + nc_) {
+          const int p = i - tail_start_;
+          if (j < tail_start_ + nc_)
+            window(p)[j - tail_start_] = Rx[k];
+          else
+            chainBlock(p)[j - tail_start_ - nc_] = Rx[k];
         } else {
-          T_(i - tail_start_, j - tail_start_) = Rx[k];
-          ++tail_nnz_at_factorization_;
+          blockRow(i - tail_start_ - nc_)[j - tail_start_ - nc_] = Rx[k];
         }
       }
     head_.resize(tail_start_, n_);
     head_.setFromTriplets(head_entries_.begin(), head_entries_.end());
-    ok = diagonals == n_ && d_.allFinite();
+    tail_nnz_at_factorization_ = tailNonZeros();
+    ok = diagonals == n_ && d_.head(n_).allFinite();
   }
   cholmod_l_free_dense(&C, &cc);
   cholmod_l_free_sparse(&Rs, &cc);
@@ -104,17 +200,8 @@ bool SqrtInformation::factorize(const Eigen::SparseMatrix<double>& J, const Eige
   return ok;
 }
 
-void SqrtInformation::startFactor(int n, int tail_start) {
-  n_ = n;
-  tail_start_ = tail_start;
-  const int t = n_ - tail_start_;
-  if (T_.rows() < t) T_.resize(std::max(16, 2 * t), std::max(16, 2 * t));
-  T_.topLeftCorner(t, t).setZero();
-  tail_nnz_at_factorization_ = 0;
-}
-
 bool SqrtInformation::factorizeNormal(const Eigen::SparseMatrix<double>& J,
-                                      const Eigen::VectorXd& b, int tail_start) {
+                                      const Eigen::VectorXd& b, int tail_start, int chain_columns) {
   if (tail_start < 0 || tail_start > J.cols() || b.size() != J.rows())
     throw std::invalid_argument("SqrtInformation::factorizeNormal: inconsistent sizes");
   using Long = SuiteSparse_long;
@@ -153,7 +240,7 @@ bool SqrtInformation::factorizeNormal(const Eigen::SparseMatrix<double>& J,
     for (int j = 0; ok && perm != nullptr && j < n; ++j) ok = perm[j] == j;
   }
   if (ok)
-    ok = setFromCholesky(n, tail_start, static_cast<const Long*>(L->p),
+    ok = setFromCholesky(n, tail_start, chain_columns, static_cast<const Long*>(L->p),
                          static_cast<const Long*>(L->i), static_cast<const double*>(L->x), y);
   cholmod_l_free_factor(&L, &cc);
   cholmod_l_finish(&cc);
@@ -161,14 +248,14 @@ bool SqrtInformation::factorizeNormal(const Eigen::SparseMatrix<double>& J,
   return ok;
 }
 
-bool SqrtInformation::setFromCholesky(int n, int tail_start, const long* Lp, const long* Li,
-                                      const double* Lx, const Eigen::VectorXd& g) {
+bool SqrtInformation::setFromCholesky(int n, int tail_start, int chain_columns, const long* Lp,
+                                      const long* Li, const double* Lx, const Eigen::VectorXd& g) {
   if (tail_start < 0 || tail_start > n || g.size() != n)
     throw std::invalid_argument("SqrtInformation::setFromCholesky: inconsistent sizes");
   Eigen::VectorXd y = g;
-  startFactor(n, tail_start);
+  startFactor(n, tail_start, chain_columns);
   // Column j of L is row j of R: the head's rows are L's first columns as they stand
-  // (compressed rows), the tail's are copied into the dense triangle.
+  // (compressed rows), the tail's are copied into the chain rows and the block.
   const long head_nnz = Lp[tail_start_] - Lp[0];
   head_.resize(tail_start_, n_);
   head_.resizeNonZeros(head_nnz);
@@ -187,99 +274,168 @@ bool SqrtInformation::setFromCholesky(int n, int tail_start, const long* Lp, con
         inner[k - Lp[0]] = static_cast<int>(Li[k]);
         values[k - Lp[0]] = Lx[k];
       }
-    } else {
+    } else if (j < tail_start_ + nc_) {
+      const int p = j - tail_start_;
       for (long k = Lp[j]; k < Lp[j + 1]; ++k) {
-        T_(j - tail_start_, Li[k] - tail_start_) = Lx[k];
-        ++tail_nnz_at_factorization_;
+        const long i = Li[k];
+        if (i < tail_start_ + nc_)
+          window(p)[i - tail_start_] = Lx[k];
+        else
+          chainBlock(p)[i - tail_start_ - nc_] = Lx[k];
       }
+    } else {
+      double* r = blockRow(j - tail_start_ - nc_);
+      for (long k = Lp[j]; k < Lp[j + 1]; ++k) r[Li[k] - tail_start_ - nc_] = Lx[k];
     }
   }
   outer[tail_start_] = static_cast<int>(head_nnz);
   if (ok) {
-    d_ = y;
-    ok = d_.allFinite();
+    d_.head(n_) = y;
+    ok = y.allFinite();
+    tail_nnz_at_factorization_ = tailNonZeros();
   }
   if (!ok) clear();
   return ok;
 }
 
-int SqrtInformation::addColumns(int count) {
+int SqrtInformation::addColumns(int count, Part part) {
+  if (count < 1) throw std::invalid_argument("SqrtInformation::addColumns: count < 1");
   const int first = n_;
-  reserveTail(tailSize() + count);
-  const int t = tailSize();
-  T_.block(0, t, t + count, count).setZero();
-  T_.block(t, 0, count, t + count).setZero();
   n_ += count;
-  if (d_.size() < n_) {  // geometric growth: a step's new columns cost O(1), not O(n)
-    Eigen::VectorXd grown = Eigen::VectorXd::Zero(std::max<Eigen::Index>(n_, 2 * d_.size()));
-    grown.head(first) = d_.head(first);
-    d_.swap(grown);
-  }
+  growD(n_);
   d_.segment(first, count).setZero();
+  where_.resize(n_, kHead);
+  if (part == Part::kChain) {
+    if (count > 3) throw std::invalid_argument("SqrtInformation: a chain group has 1 to 3 columns");
+    const int g = static_cast<int>(groups_.size());
+    groups_.push_back({nc_, count});
+    reserveChain(nc_ + count);
+    for (int k = 0; k < count; ++k) {
+      const int p = nc_ + k;
+      chain_id_.push_back(first + k);
+      chain_group_.push_back(g);
+      where_[first + k] = -(p + 1);
+      std::fill(window(p), window(p) + kWindow, 0.0);
+      std::fill(chainBlock(p), chainBlock(p) + nb_, 0.0);
+    }
+    nc_ += count;
+    return first;
+  }
+  reserveBlock(nb_ + count);
+  for (int k = 0; k < count; ++k) {
+    const int q = nb_ + k;
+    block_id_.push_back(first + k);
+    where_[first + k] = q;
+    for (int r = 0; r < q; ++r) blockRow(r)[q] = 0.0;
+    std::fill(blockRow(q), blockRow(q) + q + 1, 0.0);
+    for (int p = 0; p < nc_; ++p) chainBlock(p)[q] = 0.0;
+  }
+  nb_ += count;
   return first;
 }
 
 void SqrtInformation::addRow(const int* cols, const double* values, int count, double rhs) {
-  const int t = tailSize();
-  if (row_.size() < t) row_.resize(std::max<Eigen::Index>(t, 2 * row_.size()));
-  double* w = row_.data();
-  int first = t;
+  // The row split into its chain part (a window from the first group it touches) and its
+  // block part (dense over the block).
+  std::fill(wb_.data(), wb_.data() + nb_, 0.0);
+  double win[kWindow] = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
+  int g_first = INT_MAX, g_last = -1, q_first = nb_;
   for (int k = 0; k < count; ++k) {
-    const int c = cols[k] - tail_start_;
-    if (c < 0 || c >= t) throw std::logic_error("SqrtInformation::addRow: column not in the tail");
-    first = std::min(first, c);
+    const int id = cols[k];
+    if (id < tail_start_ || id >= n_)
+      throw std::logic_error("SqrtInformation::addRow: column not in the tail");
+    const int w = where_[id];
+    if (w >= 0) {
+      wb_[w] += values[k];
+      q_first = std::min(q_first, w);
+    } else {
+      const int g = chain_group_[-w - 1];
+      g_first = std::min(g_first, g);
+      g_last = std::max(g_last, g);
+    }
   }
-  std::fill(w + first, w + t, 0.0);  // the row is zero before its first column
-  for (int k = 0; k < count; ++k) w[cols[k] - tail_start_] += values[k];
+  if (g_last >= 0) {
+    if (g_last - g_first > 1)
+      throw std::logic_error("SqrtInformation::addRow: chain columns beyond two adjacent groups");
+    for (int k = 0; k < count; ++k) {
+      const int w = where_[cols[k]];
+      if (w < 0) win[-w - 1 - groups_[g_first].first] += values[k];
+    }
+  }
   double beta = rhs;
-  double* d = d_.data() + tail_start_;
-  for (int k = first; k < t; ++k) {
-    const double b = w[k];
+  double* d = d_.data();
+  const int G = static_cast<int>(groups_.size());
+  for (int g = g_last >= 0 ? g_first : G; g < G; ++g) {
+    const int dim = groups_[g].dim, width = windowWidth(g);
+    for (int k = 0; k < dim; ++k) {
+      const double b = win[k];
+      if (b == 0.0) continue;
+      const int p = groups_[g].first + k;
+      double* r = window(p);
+      double* rb = chainBlock(p);
+      const double a = r[k];
+      if (a == 0.0) {
+        // Empty diagonal (a new variable): the rest of the row becomes this row of R.
+        std::copy(win + k, win + width, r + k);
+        std::copy(wb_.data(), wb_.data() + nb_, rb);
+        d[chain_id_[p]] = beta;
+        return;
+      }
+      double c, s;
+      givens(a, b, &c, &s);
+      rotate(c, s, r + k, win + k, width - k);
+      rotate(c, s, rb, wb_.data(), nb_);
+      const double dk = d[chain_id_[p]];
+      d[chain_id_[p]] = c * dk + s * beta;
+      beta = c * beta - s * dk;
+    }
+    // The next group's entries become this window's first ones.
+    for (int k = 0; k < kWindow; ++k) win[k] = k + dim < kWindow ? win[k + dim] : 0.0;
+    q_first = 0;  // the chain rows' block parts are dense
+  }
+  double* w = wb_.data();
+  while (q_first < nb_ && w[q_first] == 0.0) ++q_first;
+  for (int q = q_first; q < nb_; ++q) {
+    const double b = w[q];
     if (b == 0.0) continue;
-    double* r = T_.data() + static_cast<Eigen::Index>(k) * T_.cols();
-    const double a = r[k];
+    double* r = blockRow(q);
+    const double a = r[q];
     if (a == 0.0) {
-      // Empty diagonal (a new variable): the rest of the row becomes row k of R.
-      std::copy(w + k, w + t, r + k);
-      d[k] = beta;
+      std::copy(w + q, w + nb_, r + q);
+      d[block_id_[q]] = beta;
       return;
     }
-    // Givens rotation zeroing w[k] against R(k, k): [c s; -s c] on (row k, new row).
-    const double h = std::sqrt(a * a + b * b);  // whitened entries: no overflow
-    const double c = a / h, s = b / h;
-    for (int j = k; j < t; ++j) {
-      const double rj = r[j], wj = w[j];
-      r[j] = c * rj + s * wj;
-      w[j] = c * wj - s * rj;
-    }
-    const double dk = d[k];
-    d[k] = c * dk + s * beta;
-    beta = c * beta - s * dk;
+    double c, s;
+    givens(a, b, &c, &s);
+    rotate(c, s, r + q, w + q, nb_ - q);
+    const double dq = d[block_id_[q]];
+    d[block_id_[q]] = c * dq + s * beta;
+    beta = c * beta - s * dq;
   }
   // What is left (beta) is the row's residual after elimination: it does not enter the solve.
 }
 
-void SqrtInformation::solveTail(Eigen::VectorXd* delta) const { solveLast(tailSize(), delta); }
-
-void SqrtInformation::solveLast(int count, Eigen::VectorXd* delta) const {
-  if (delta->size() < n_) delta->conservativeResize(n_);
-  const int t = tailSize();
-  if (count > t) throw std::logic_error("SqrtInformation::solveLast: more than the tail");
-  double* x = delta->data() + tail_start_;
-  const double* d = d_.data() + tail_start_;
-  for (int i = t - 1; i >= t - count; --i) {
-    const double* r = T_.data() + static_cast<Eigen::Index>(i) * T_.cols();
-    double s = d[i];
-    for (int j = i + 1; j < t; ++j) s -= r[j] * x[j];
-    x[i] = s / r[i];
+void SqrtInformation::backSubstitute(const double* rhs, double* x, bool all) const {
+  double* xb = xb_.data();
+  for (int q = nb_ - 1; q >= 0; --q) {
+    const double* r = blockRow(q);
+    double s = rhs[block_id_[q]];
+    for (int j = q + 1; j < nb_; ++j) s -= r[j] * xb[j];
+    xb[q] = s / r[q];
+    x[block_id_[q]] = xb[q];
   }
-}
-
-void SqrtInformation::solveAll(Eigen::VectorXd* delta) const {
-  solveTail(delta);
-  double* x = delta->data();
+  for (int p = nc_ - 1; p >= 0; --p) {
+    const int g = groupOf(p), first = groups_[g].first, width = windowWidth(g), k = p - first;
+    const double* r = window(p);
+    const double* rb = chainBlock(p);
+    double s = rhs[chain_id_[p]];
+    for (int j = k + 1; j < width; ++j) s -= r[j] * x[chain_id_[first + j]];
+    for (int j = 0; j < nb_; ++j) s -= rb[j] * xb[j];
+    x[chain_id_[p]] = s / r[k];
+  }
+  if (!all) return;
   for (int i = tail_start_ - 1; i >= 0; --i) {
-    double s = d_(i), diag = 0.0;
+    double s = rhs[i], diag = 0.0;
     for (Eigen::SparseMatrix<double, Eigen::RowMajor>::InnerIterator it(head_, i); it; ++it) {
       if (it.col() == i)
         diag = it.value();
@@ -290,9 +446,37 @@ void SqrtInformation::solveAll(Eigen::VectorXd* delta) const {
   }
 }
 
+void SqrtInformation::solveTail(Eigen::VectorXd* delta) const {
+  if (delta->size() < n_) delta->conservativeResize(n_);
+  backSubstitute(d_.data(), delta->data(), false);
+}
+
+void SqrtInformation::solveNewestGroup(Eigen::VectorXd* delta) const {
+  if (delta->size() < n_) delta->conservativeResize(n_);
+  if (groups_.empty()) return;
+  double* x = delta->data();
+  for (int q = 0; q < nb_; ++q) xb_[q] = x[block_id_[q]];
+  const Group& g = groups_.back();
+  for (int k = g.dim - 1; k >= 0; --k) {
+    const int p = g.first + k;
+    const double* r = window(p);
+    const double* rb = chainBlock(p);
+    double s = d_[chain_id_[p]];
+    for (int j = k + 1; j < g.dim; ++j) s -= r[j] * x[chain_id_[g.first + j]];
+    for (int j = 0; j < nb_; ++j) s -= rb[j] * xb_[j];
+    x[chain_id_[p]] = s / r[k];
+  }
+}
+
+void SqrtInformation::solveAll(Eigen::VectorXd* delta) const {
+  if (delta->size() < n_) delta->conservativeResize(n_);
+  backSubstitute(d_.data(), delta->data(), true);
+}
+
 void SqrtInformation::solveNormal(const Eigen::VectorXd& g, Eigen::VectorXd* x) const {
   if (g.size() != n_) throw std::invalid_argument("SqrtInformation::solveNormal: size");
-  // R^T y = g row by row of R (row k of R is column k of R^T): y_k, then g_j -= R_kj y_k.
+  // R^T y = g in the elimination order, row by row of R (row k of R is column k of R^T): y_k,
+  // then g_j -= R_kj y_k.
   Eigen::VectorXd y = g;
   for (int k = 0; k < tail_start_; ++k) {
     double diag = 0.0;
@@ -303,32 +487,28 @@ void SqrtInformation::solveNormal(const Eigen::VectorXd& g, Eigen::VectorXd* x) 
     for (Eigen::SparseMatrix<double, Eigen::RowMajor>::InnerIterator it(head_, k); it; ++it)
       if (it.col() > k) y(it.col()) -= it.value() * yk;
   }
-  const int t = tailSize();
-  double* yt = y.data() + tail_start_;
-  for (int k = 0; k < t; ++k) {
-    const double* r = T_.data() + static_cast<Eigen::Index>(k) * T_.cols();
-    const double yk = yt[k] / r[k];
-    yt[k] = yk;
-    for (int j = k + 1; j < t; ++j) yt[j] -= r[j] * yk;
+  double* yb = xb_.data();  // the block's entries of y, by position
+  for (int q = 0; q < nb_; ++q) yb[q] = y(block_id_[q]);
+  for (int p = 0; p < nc_; ++p) {
+    const int grp = groupOf(p), first = groups_[grp].first, width = windowWidth(grp);
+    const int k = p - first;
+    const double* r = window(p);
+    const double* rb = chainBlock(p);
+    const double yk = y(chain_id_[p]) / r[k];
+    y(chain_id_[p]) = yk;
+    for (int j = k + 1; j < width; ++j) y(chain_id_[first + j]) -= r[j] * yk;
+    for (int j = 0; j < nb_; ++j) yb[j] -= rb[j] * yk;
   }
+  for (int q = 0; q < nb_; ++q) {
+    const double* r = blockRow(q);
+    const double yq = yb[q] / r[q];
+    yb[q] = yq;
+    for (int j = q + 1; j < nb_; ++j) yb[j] -= r[j] * yq;
+  }
+  for (int q = 0; q < nb_; ++q) y(block_id_[q]) = yb[q];
   // Then R x = y: the ordinary back substitution with y as the right-hand side.
   x->resize(n_);
-  for (int i = t - 1; i >= 0; --i) {
-    const double* r = T_.data() + static_cast<Eigen::Index>(i) * T_.cols();
-    double s = yt[i];
-    for (int j = i + 1; j < t; ++j) s -= r[j] * (*x)(tail_start_ + j);
-    (*x)(tail_start_ + i) = s / r[i];
-  }
-  for (int i = tail_start_ - 1; i >= 0; --i) {
-    double s = y(i), diag = 0.0;
-    for (Eigen::SparseMatrix<double, Eigen::RowMajor>::InnerIterator it(head_, i); it; ++it) {
-      if (it.col() == i)
-        diag = it.value();
-      else
-        s -= it.value() * (*x)(it.col());
-    }
-    (*x)(i) = s / diag;
-  }
+  backSubstitute(y.data(), x->data(), true);
 }
 
 void SqrtInformation::setSolution(const Eigen::VectorXd& delta) {
@@ -339,18 +519,68 @@ void SqrtInformation::setSolution(const Eigen::VectorXd& delta) {
       s += it.value() * delta(it.col());
     d_(i) = s;
   }
-  const int t = tailSize();
-  for (int i = 0; i < t; ++i) {
-    const double* r = T_.data() + static_cast<Eigen::Index>(i) * T_.cols();
+  for (int q = 0; q < nb_; ++q) xb_[q] = delta(block_id_[q]);
+  for (int p = 0; p < nc_; ++p) {
+    const int grp = groupOf(p), first = groups_[grp].first, width = windowWidth(grp);
+    const double* r = window(p);
+    const double* rb = chainBlock(p);
     double s = 0.0;
-    for (int j = i; j < t; ++j) s += r[j] * delta(tail_start_ + j);
-    d_(tail_start_ + i) = s;
+    for (int j = p - first; j < width; ++j) s += r[j] * delta(chain_id_[first + j]);
+    for (int j = 0; j < nb_; ++j) s += rb[j] * xb_[j];
+    d_(chain_id_[p]) = s;
+  }
+  for (int q = 0; q < nb_; ++q) {
+    const double* r = blockRow(q);
+    double s = 0.0;
+    for (int j = q; j < nb_; ++j) s += r[j] * xb_[j];
+    d_(block_id_[q]) = s;
   }
 }
 
+Eigen::MatrixXd SqrtInformation::trailingFactor(int first, std::vector<int>* columns) const {
+  if (first < tail_start_ || first >= n_)
+    throw std::logic_error("SqrtInformation::trailingFactor: column not in the tail");
+  const int w = where_[first];
+  int p0 = nc_, q0 = 0;
+  if (w >= 0) {
+    q0 = w;
+  } else {
+    p0 = -w - 1;
+    if (groups_[groupOf(p0)].first != p0)
+      throw std::logic_error("SqrtInformation::trailingFactor: not a chain group's first column");
+  }
+  const int mc = nc_ - p0, mb = nb_ - q0, m = mc + mb;
+  Eigen::MatrixXd T = Eigen::MatrixXd::Zero(m, m);
+  for (int p = p0; p < nc_; ++p) {
+    const int grp = groupOf(p), start = groups_[grp].first, width = windowWidth(grp);
+    const double* r = window(p);
+    const double* rb = chainBlock(p);
+    for (int j = p - start; j < width; ++j) T(p - p0, start + j - p0) = r[j];
+    for (int j = 0; j < nb_; ++j) T(p - p0, mc + j) = rb[j];
+  }
+  for (int q = q0; q < nb_; ++q) {
+    const double* r = blockRow(q);
+    for (int j = q; j < nb_; ++j) T(mc + q - q0, mc + j - q0) = r[j];
+  }
+  if (columns != nullptr) {
+    columns->clear();
+    for (int p = p0; p < nc_; ++p) columns->push_back(chain_id_[p]);
+    for (int q = q0; q < nb_; ++q) columns->push_back(block_id_[q]);
+  }
+  return T;
+}
+
+long long SqrtInformation::tailNonZeros() const {
+  long long nnz = static_cast<long long>(nb_) * (nb_ + 1) / 2;
+  for (int p = 0; p < nc_; ++p) {
+    const int grp = groupOf(p);
+    nnz += windowWidth(grp) - (p - groups_[grp].first) + nb_;
+  }
+  return nnz;
+}
+
 long long SqrtInformation::nonZeros() const {
-  const long long t = tailSize();
-  return static_cast<long long>(head_.nonZeros()) + t * (t + 1) / 2;
+  return static_cast<long long>(head_.nonZeros()) + tailNonZeros();
 }
 
 }  // namespace ocslam::batch
