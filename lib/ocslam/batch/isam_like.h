@@ -65,7 +65,7 @@ struct IsamLikeOptions {
   /// Batch step also when the tail of R (batch/sparse_sqrt_information.h) has more than
   /// fill_factor times the non-zeros it had after the last batch step (<= 0: never).
   double fill_factor = 0.0;
-  IsamFactorization factorization = IsamFactorization::kAuto;
+  IsamFactorization factorization = IsamFactorization::kCholesky;
   int gauss_newton_iterations = 20;  ///< per batch step, before falling back to Ceres
   /// Gauss-Newton has converged when no step component exceeds step_tolerance (m, rad), or
   /// when after a step below stall_step the cost no longer falls (its rounding floor).

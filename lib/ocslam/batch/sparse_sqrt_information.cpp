@@ -1,14 +1,75 @@
 #include "ocslam/batch/sparse_sqrt_information.h"
 
 #include <cholmod.h>
+#include <malloc.h>  // malloc_usable_size (glibc)
 
 #include <SuiteSparseQR.hpp>
 #include <algorithm>
 #include <climits>
 #include <cmath>
+#include <cstdint>
+#include <cstdlib>
+#include <cstring>
+#include <limits>
 #include <stdexcept>
 
 namespace ocslam::batch {
+
+namespace {
+
+// SuiteSparse's allocations at a fixed alignment, so that repeated runs in one process are
+// bit-identical. SuiteSparseQR's Householder fronts live in workspace it allocates itself, and
+// the BLAS under it need not give the same bits for the same numbers at another address: ATLAS'
+// dnrm2 (called by LAPACK's dlarfg for every Householder vector) differs by an ulp for some
+// vectors at addresses 0 and 8, 16 or 24 mod 32. With glibc's malloc (16-byte alignment) those
+// addresses depend on the heap's history, which a second run in the same process does not share
+// with the first (nor a run after another estimator's, or one with other options); the stiff
+// lateral sigma then carries that ulp of R to about 1e-9 in the estimate. Every block starting on
+// a 32-byte boundary makes the fronts' addresses mod 32 (offsets within SuiteSparse's blocks) a
+// function of the problem alone. (64 would also cover kernels that align to cache lines, but
+// costs glibc more peak memory.)
+constexpr std::size_t kSuiteSparseAlignment = 32;
+
+void* alignedMalloc(std::size_t size) {
+  const std::size_t rounded = (std::max<std::size_t>(size, 1) + kSuiteSparseAlignment - 1) /
+                              kSuiteSparseAlignment * kSuiteSparseAlignment;
+  if (rounded < size) return nullptr;  // overflow
+  return std::aligned_alloc(kSuiteSparseAlignment, rounded);
+}
+
+void* alignedCalloc(std::size_t count, std::size_t size) {
+  if (size != 0 && count > std::numeric_limits<std::size_t>::max() / size) return nullptr;
+  void* p = alignedMalloc(count * size);
+  if (p != nullptr) std::memset(p, 0, count * size);
+  return p;
+}
+
+bool aligned(const void* p) {
+  return reinterpret_cast<std::uintptr_t>(p) % kSuiteSparseAlignment == 0;
+}
+
+void* alignedRealloc(void* old, std::size_t size) {
+  if (old == nullptr) return alignedMalloc(size);
+  const std::size_t old_size = malloc_usable_size(old);
+  if (aligned(old) && size <= old_size) return old;  // shrinking: in place
+  void* p = alignedMalloc(size);
+  if (p == nullptr) return nullptr;  // `old` stays valid, as realloc's
+  std::memcpy(p, old, std::min(size, old_size));
+  std::free(old);
+  return p;
+}
+
+// Installed when the program starts, before any thread can be inside SuiteSparse. `free` stays
+// the C library's: Ceres frees some of SuiteSparse's results with it, and it releases these
+// blocks too.
+const bool kSuiteSparseAligned = [] {
+  SuiteSparse_config.malloc_func = alignedMalloc;
+  SuiteSparse_config.calloc_func = alignedCalloc;
+  SuiteSparse_config.realloc_func = alignedRealloc;
+  return true;
+}();
+
+}  // namespace
 
 namespace {
 
