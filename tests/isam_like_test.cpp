@@ -9,6 +9,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
 
 #include "ocslam/batch/map_problem.h"
 #include "ocslam/eval/truth_metrics.h"
@@ -82,15 +83,13 @@ TEST(IsamLike, EstimateAtStepKIgnoresLaterData) {
     ASSERT_EQ(a.first.size(), static_cast<std::size_t>(k + 1));
     ASSERT_EQ(b.first.size(), a.first.size());
     ASSERT_EQ(c.first.size(), a.first.size());
-    // Equal to rounding (nothing later was used): the cut and the spliced recordings run
-    // bit-identically; the full one differs from them in the last bits from the batch step at
-    // 100 on (seen up to 5e-10 m: the sparse QR's result depends on its buffers' alignment,
-    // which the recording's length changes through the variables' storage).
+    // Bit-identical (nothing later was used), also against the full recording, whose length
+    // sizes the variables' storage differently (SuiteSparse's workspaces are aligned alike
+    // whatever the heap's history: batch/sparse_sqrt_information.cpp).
     int differing = 0;
     for (int i = 0; i <= k; ++i)
-      differing += (a.first[i] - b.first[i]).norm() > 1e-8 || a.first[i] != c.first[i] ||
-                   (a.second[i] - b.second[i]).norm() > 1e-8 * a.second[i].norm() ||
-                   a.second[i] != c.second[i];
+      differing += a.first[i] != b.first[i] || a.first[i] != c.first[i] ||
+                   a.second[i] != b.second[i] || a.second[i] != c.second[i];
     EXPECT_EQ(differing, 0) << "k = " << k;
   }
 }
@@ -357,7 +356,16 @@ TEST(IsamLike, WorkCountersReachTheReplayReportAndItsJson) {
   replay::replay(rec, est);
   const auto expected = est.workCounters();
   ASSERT_FALSE(expected.empty());
-  EXPECT_EQ(run.report.work_counters.size(), expected.size());
+  // The estimator's counters, then the replay's split of its CPU time.
+  ASSERT_EQ(run.report.work_counters.size(), expected.size() + 2);
+  std::map<std::string, double> c(run.report.work_counters.begin(), run.report.work_counters.end());
+  ASSERT_EQ(c.count("association_cpu_s"), 1u);
+  ASSERT_EQ(c.count("incremental_cpu_s"), 1u);
+  EXPECT_EQ(c["association_cpu_s"], 0.0);  // this recording has known correspondences
+  EXPECT_GT(c["incremental_cpu_s"], 0.0);
+  EXPECT_NEAR(
+      c["batch_cpu_s"] + c["covariance_cpu_s"] + c["association_cpu_s"] + c["incremental_cpu_s"],
+      run.report.cpu_time_s, 1e-9);
   const nlohmann::json j = output::estimatorJson(run.report);
   ASSERT_TRUE(j.contains("counters"));
   EXPECT_EQ(j["counters"]["batch_steps"].get<double>(), est.isamCounters().batch_steps);

@@ -65,16 +65,26 @@ std::vector<std::string> lines(const std::string& text) {
 std::string masked(const std::string& text) {
   static const std::regex timing(R"(-?[0-9][0-9.e+-]*\s?(s|µs|×)(?![A-Za-z])|n\^-?[0-9.]+)");
   static const std::regex verdict(R"(\*\*(holds|does not hold|not measurable here)\*\*)");
+  static const std::regex claim_count(R"(^[0-9]+ claims: [0-9]+ hold)");
+  // Which state sizes the full-UKF reaches within its time budget depends on the machine's
+  // speed: the list of sizes and the cost table's empty cells are masked too.
+  static const std::regex sizes(R"(over n = [0-9, ]+)");
+  static const std::regex empty_cell(R"(\| - (?=\|))");
   std::string out;
-  bool in_provenance = false;
+  bool in_provenance = false, in_cost = false;
   for (const std::string& l : lines(text)) {
+    if (l.rfind("## ", 0) == 0) in_cost = l.rfind("## Cost", 0) == 0;
     if (l == "<!-- provenance -->") in_provenance = true;
     if (in_provenance) {
       if (l == "<!-- /provenance -->") in_provenance = false;
       continue;
     }
     if (l.rfind("![", 0) == 0) continue;  // figures: present only with matplotlib
-    std::string m = std::regex_replace(l, timing, "T");
+    // The count of claims that hold includes the timing claims' verdicts (masked below on their
+    // own lines); each claim's line still shows any other verdict that changed.
+    if (std::regex_search(l, claim_count)) continue;
+    std::string m = std::regex_replace(std::regex_replace(l, sizes, "over n = N"), timing, "T");
+    if (in_cost) m = std::regex_replace(m, empty_cell, "| T ");
     if (m != l) m = std::regex_replace(m, verdict, "V");
     out += m + "\n";
   }

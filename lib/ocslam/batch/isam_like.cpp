@@ -845,8 +845,8 @@ bool IsamLike::useCholesky() const {
     case IsamFactorization::kCholesky:
     case IsamFactorization::kCholeskyThenQr:
       // Even with the stiff lateral sigma (docs/estimators.md): the estimate still converges
-      // to the batch MAP, but the factor's rounding (eps cond(J)^2) reaches the marginals
-      // unless the kept factor is a QR.
+      // to the batch MAP; the factor's rounding (eps cond(J)^2) reaches the marginals unless
+      // the kept factor is a QR (kCholeskyThenQr).
       return true;
     case IsamFactorization::kAuto:
     default:

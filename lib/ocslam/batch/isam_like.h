@@ -7,17 +7,18 @@
 // variable) as a square-root information factor R (batch/sparse_sqrt_information.h), and, like
 // the paper's iSAM run, reports the current-state estimate at every step, never a smoothed past:
 //   - every step adds its odometry and measurement rows, whitened Jacobians at the current
-//     estimate, and eliminates them into R by Givens rotations; a new variable enters at the end
-//     of the ordering; the newest pose comes from back substitution, and after a measurement
-//     the state's Kalman form of the same row, which is R's solution for the newest pose and
-//     the landmarks;
+//     estimate, and eliminates them into R by Givens rotations; a new pose enters after the
+//     last pose, before the landmark block, a new landmark at the block's end, so a row costs
+//     O(M^2) however many poses passed since the batch step; the newest pose comes from back
+//     substitution, and after a measurement the state's Kalman form of the same row, which is
+//     R's solution for the newest pose and the landmarks;
 //   - a batch step once `batch_every` steps (N = 100, as iSAM) that added a measurement row
 //     have passed, or `max_period` steps in all, or (optional) when the tail of R has grown past
 //     `fill_factor` times its size after the last batch step: every factor is relinearised at
-//     the current estimate, the columns reordered (CCOLAMD: poses first by fill, then the
-//     landmarks, the newest pose last) and R refactorised (batch/normal_equations.h: Cholesky
-//     of J^T J, CHOLMOD's analysis once per batch step; SuiteSparseQR of J if an odometry factor
-//     has a stiff direction); Gauss-Newton (chord iterations once the steps are small, halved
+//     the current estimate, the columns reordered (CCOLAMD: the older poses by fill, then the
+//     newest pose, the landmarks last) and R refactorised (batch/normal_equations.h: Cholesky
+//     of J^T J as iSAM 1.6, CHOLMOD's analysis once per batch step; SuiteSparseQR of J as an
+//     option, IsamFactorization); Gauss-Newton (chord iterations once the steps are small, halved
 //     steps where the cost rises) iterates until the contraction of its steps puts the estimate
 //     within `accuracy` of the optimum (Ceres' Levenberg-Marquardt with the lateral-sigma
 //     continuation only if that fails), so the estimate after a batch step is the batch MAP of
@@ -40,14 +41,15 @@ namespace ocslam::batch {
 
 /// How a batch step factorises the relinearised J (batch/sparse_sqrt_information.h).
 enum class IsamFactorization {
-  kAuto,      ///< every iteration by Cholesky of J^T J with no stiff odometry direction, else by QR
-  kQr,        ///< always the QR of J
-  kCholesky,  ///< always the Cholesky of J^T J (QR only where it is not PD): faster, but with a
-              ///< stiff direction its rounding reaches the marginals (docs/estimators.md)
+  kAuto,  ///< every iteration by Cholesky of J^T J with no stiff odometry direction, else by QR
+  kQr,    ///< always the QR of J
+  /// Always the Cholesky of J^T J (QR only where it is not positive definite), as iSAM 1.6's
+  /// batch step: the default. With a stiff odometry direction its rounding reaches the
+  /// marginals (at most 0.33 % on the raw Victoria Park log; docs/estimators.md).
+  kCholesky,
   /// The Gauss-Newton iterations by Cholesky of J^T J, then, when an odometry factor has a stiff
   /// direction, one QR of J at the converged linearisation for the factor that is kept (the
-  /// marginals' accuracy of kQr at fewer QR factorisations). Faster, but on stiff problems
-  /// repeated runs differ at the solve's rounding floor (docs/estimators.md): not the default.
+  /// marginals' accuracy of kQr at fewer QR factorisations).
   kCholeskyThenQr,
 };
 
@@ -60,7 +62,7 @@ struct IsamLikeOptions {
   /// batch_every (docs/estimators.md, "Incremental smoothing (isam-like)").
   bool count_informative_steps = true;
   /// A batch step at the latest this many steps after the last one, whatever the count: it
-  /// bounds R's dense tail (2M + 3 + 3 max_period columns) and its memory.
+  /// bounds R's chain (1 + max_period poses, 3 rows of 6 + 2M entries each) and its memory.
   int max_period = 1000;
   /// Batch step also when the tail of R (batch/sparse_sqrt_information.h) has more than
   /// fill_factor times the non-zeros it had after the last batch step (<= 0: never).

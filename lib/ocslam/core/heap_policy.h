@@ -2,7 +2,7 @@
 // The process's heap policy for large numeric workspaces (docs/performance.md, "Heap policy").
 //
 // The smoother's batch steps allocate and free workspaces of megabytes many times per run
-// (SuiteSparseQR's frontal stack, CHOLMOD's factor, the dense tail of R). With glibc's defaults
+// (SuiteSparseQR's frontal stack, CHOLMOD's factor, the normal equations). With glibc's defaults
 // such blocks are mapped from the kernel and handed back on every free, so each batch step pays
 // for fresh pages again (page faults and their zeroing: a quarter of the raw Victoria Park
 // run's CPU). Keeping freed memory in the heap makes later allocations reuse it.

@@ -92,6 +92,16 @@ EstimatorRun runAndScore(const core::Recording& recording, const std::string& na
   r.associated_ambiguous = run.result.association.ambiguous_dropped;
   r.associated_clutter = run.result.association.clutter_dropped;
   r.work_counters = est->workCounters();
+  if (!r.work_counters.empty()) {
+    // The split of the estimator's CPU time (docs/performance.md): the association's, and what
+    // is left after the estimator's own timed parts (the smoother's batch steps and covariance
+    // recoveries), i.e. its incremental updates.
+    double timed = run.result.association_cpu_time_s;
+    for (const auto& [key, value] : r.work_counters)
+      if (key == "batch_cpu_s" || key == "covariance_cpu_s") timed += value;
+    r.work_counters.emplace_back("association_cpu_s", run.result.association_cpu_time_s);
+    r.work_counters.emplace_back("incremental_cpu_s", run.result.cpu_time_s - timed);
+  }
   return run;
 }
 
