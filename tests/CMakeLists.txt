@@ -39,6 +39,7 @@ set(OCSLAM_DATASET_TESTS
   "VictoriaParkRawLoader.GoldenCountsOnTheShippedFiles"
   "VictoriaParkRawLoader.FrameAveragedControlsReproduceTheSampledDeadReckoning"
   "MapVictoriaPark.*"
+  "IsamLikeVictoriaPark.*"
   "G2oRoundTrip.*"
   "OptimizedPaths/EveryConstantSizeEstimator.EveryStepMatchesTheDenseTextbookStepOnVictoriaPark/*"
   "OptimizedPaths.StdEkfMatchesADenseTextbookEkfOnVictoriaPark")

@@ -9,10 +9,12 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <map>
 
 #include "ocslam/batch/map_problem.h"
 #include "ocslam/eval/truth_metrics.h"
+#include "ocslam/io/victoria_park_isam.h"
 #include "ocslam/models/relative_pose_model.h"
 #include "ocslam/output/replay_files.h"
 #include "ocslam/registry/estimator_registry.h"
@@ -20,6 +22,7 @@
 #include "ocslam/replay/map_initial_guess.h"
 #include "ocslam/replay/replay_engine.h"
 #include "ocslam/sim/simulator.h"
+#include "test_support.h"
 
 namespace ocslam {
 namespace {
@@ -282,6 +285,37 @@ TEST(IsamLike, AfterEveryBatchStepTheEstimateIsTheBatchMap) {
     EXPECT_LT((s.robot() - map.poses.back().x).norm(), tol) << "k = " << k;
     for (int slot = 0; slot < s.landmarkCount(); ++slot)
       EXPECT_LT((s.landmark(slot) - map.landmarks.at(s.idAt(slot))).norm(), tol) << "k = " << k;
+  }
+}
+
+TEST(IsamLikeVictoriaPark, AfterEachBatchStepTheEstimateIsTheMapOfThePrefix) {
+  // The same on real data: the Victoria Park graph (full-rank odometry, loop closures), batch
+  // steps every 600 steps; at each cut k the newest pose and every landmark must be ocslam-map's
+  // batch MAP of the first k + 1 poses, to 1e-6.
+  const std::string path = testing::datasetsDir() + "/victoria_park_isam/victoria_park.txt";
+  if (!std::filesystem::exists(path)) GTEST_SKIP() << path << " is absent";
+  io::VictoriaGraphOptions vo;
+  vo.max_poses = 1801;
+  const core::Recording full = io::loadVictoriaParkGraph(path, vo);
+  ASSERT_EQ(full.steps.size(), 1801u);
+  for (int k : {600, 1200, 1800}) {
+    core::Recording rec = full;
+    rec.steps.resize(k + 1);
+    rec.truth.resize(k + 1);
+    rec.steps.back().observations.clear();  // the batch step runs before step k's observations
+    batch::IsamLike est({}, everyStep(600));
+    replay::replay(rec, est);
+    ASSERT_EQ(est.isamCounters().batch_steps_at.back(), k);
+    EXPECT_EQ(est.isamCounters().ceres_fallbacks, 0);
+    batch::MapOptions mo;
+    mo.function_tolerance = mo.gradient_tolerance = mo.parameter_tolerance = 1e-16;
+    const batch::MapResult map = replay::solveMapFromGuesses(rec, mo);
+    ASSERT_TRUE(map.summary.usable);
+    const estimators::SlamState& s = est.state();
+    EXPECT_LT((s.robot() - map.poses.back().x).norm(), 1e-6) << "k = " << k;
+    ASSERT_EQ(s.landmarkCount(), static_cast<int>(map.landmarks.size()));
+    for (int slot = 0; slot < s.landmarkCount(); ++slot)
+      EXPECT_LT((s.landmark(slot) - map.landmarks.at(s.idAt(slot))).norm(), 1e-6) << "k = " << k;
   }
 }
 

@@ -21,6 +21,7 @@
 #include "ocslam/models/range_bearing_model.h"
 #include "ocslam/models/unicycle_model.h"
 #include "ocslam/output/monte_carlo_partial.h"
+#include "ocslam/output/replay_files.h"
 #include "ocslam/registry/estimator_registry.h"
 #include "ocslam/replay/evaluation.h"
 #include "ocslam/replay/monte_carlo.h"
@@ -205,6 +206,60 @@ TEST(FailedRuns, AnEstimatorThatThrowsFailsItsRunAndTheOthersKeepTheirs) {
   EXPECT_NEAR(good.report.pose_nees_in_band_fraction,
               static_cast<double>(inside) / good.errors.pose_nees.size(), 1e-12);
   EXPECT_GT(good.report.pose_nees_in_band_fraction, 0.5);
+}
+
+// Fails its health check at step 50 (a non-finite pose) and keeps running.
+class NonFiniteFromStep50 final : public estimators::Estimator {
+ public:
+  explicit NonFiniteFromStep50(const estimators::EstimatorOptions& o) : Estimator(o) {}
+  std::string name() const override { return "test-non-finite-from-50"; }
+  void propagate(const ControlVec& o, const ControlCov&, double dt) override {
+    core::Pose2 x = motion_->propagate(state_.robot(), o, dt);
+    if (++step_ >= 50) x.setConstant(std::numeric_limits<double>::quiet_NaN());
+    state_.setRobot(x);
+  }
+  estimators::ObservationOutcome observe(const core::Observation&) override {
+    return estimators::ObservationOutcome::kSkipped;
+  }
+};
+
+TEST(FailedRuns, TheTrajectoryCsvOfAFailedRunHasNoErrorsAfterTheFailure) {
+  // A failed run is scored up to its failure only; the CSV's error cells of the later steps
+  // are empty (they used to be read past the end of the per-step errors).
+  registry::EstimatorDescriptor d;
+  d.name = "test-non-finite-from-50";
+  d.description = "a non-finite pose from step 50 on (a test of the failure path)";
+  d.make = [](const estimators::EstimatorOptions& o) -> std::unique_ptr<estimators::Estimator> {
+    return std::make_unique<NonFiniteFromStep50>(o);
+  };
+  d.in_all = false;
+  registry::registerEstimator(d);
+  const core::Recording rec = sim::simulate(shortCircle(), 3);
+  const eval::Reference ref = eval::truthReference(rec);
+  const replay::EstimatorRun run = replay::runAndScore(rec, d.name, {}, &ref);
+  ASSERT_EQ(run.failure_step, 50);
+  ASSERT_EQ(run.result.trajectory.size(), rec.steps.size());
+  ASSERT_EQ(run.errors.position_sq.size(), 50u);
+  testing::TempDir dir;
+  const std::string path = dir.path() + "/run.csv";
+  output::writeTrajectoryCsv(path, run, &ref);
+  std::ifstream in(path);
+  std::string line;
+  std::getline(in, line);  // header
+  int row = 0;
+  while (std::getline(in, line)) {
+    // The last three cells: position_sq_error, heading_sq_error, pose_nees.
+    const std::size_t cut = line.rfind(',', line.rfind(',', line.rfind(',') - 1) - 1);
+    const std::string errors = line.substr(cut + 1);
+    if (row < 50) {
+      EXPECT_NE(errors, ",,") << "step " << row;
+      EXPECT_GE(std::stod(errors), 0.0) << "step " << row;
+    } else {
+      EXPECT_EQ(errors, ",,") << "step " << row;
+    }
+    ++row;
+  }
+  EXPECT_EQ(row, static_cast<int>(rec.steps.size()));
 }
 
 TEST(FailedRuns, TheSmootherNeverHandsANonFiniteEstimateToCeres) {

@@ -92,9 +92,17 @@ void writeTrajectoryCsv(const std::string& path, const EstimatorRun& run,
     out << buf;
     if (scored && reference->validAt(k)) {
       const core::Pose2& xt = reference->poses[k];
-      std::snprintf(buf, sizeof buf, ",%.17g,%.17g,%.17g,%.17g,%.17g,%.17g", xt(0), xt(1), xt(2),
-                    run.errors.position_sq[k], run.errors.heading_sq[k], run.errors.pose_nees[k]);
+      std::snprintf(buf, sizeof buf, ",%.17g,%.17g,%.17g", xt(0), xt(1), xt(2));
       out << buf;
+      // A run that failed its health check is scored up to the failure only: its later steps
+      // have no errors (empty cells).
+      if (k < run.errors.position_sq.size()) {
+        std::snprintf(buf, sizeof buf, ",%.17g,%.17g,%.17g", run.errors.position_sq[k],
+                      run.errors.heading_sq[k], run.errors.pose_nees[k]);
+        out << buf;
+      } else {
+        out << ",,,";
+      }
     } else if (scored) {
       out << ",,,,,,";
     }
