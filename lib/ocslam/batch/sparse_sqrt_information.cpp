@@ -177,6 +177,21 @@ void SqrtInformation::startFactor(int n, int tail_start, int chain_columns) {
   block_.topLeftCorner(nb_, nb_).setZero();
 }
 
+void SqrtInformation::setFactorTailEntry(int i, int j, double value) {
+  // Right after a factorisation the chain is one group, ids tail_start .. tail_start + nc_ - 1,
+  // and the block follows in id order.
+  const int chain_end = tail_start_ + nc_;
+  if (i < chain_end) {
+    const int p = i - tail_start_;
+    if (j < chain_end)
+      window(p)[j - tail_start_] = value;
+    else
+      chainBlock(p)[j - chain_end] = value;
+  } else {
+    blockRow(i - chain_end)[j - chain_end] = value;
+  }
+}
+
 bool SqrtInformation::factorize(const Eigen::SparseMatrix<double>& J, const Eigen::VectorXd& b,
                                 int tail_start, int chain_columns) {
   if (tail_start < 0 || tail_start > J.cols() || b.size() != J.rows())
@@ -236,17 +251,10 @@ bool SqrtInformation::factorize(const Eigen::SparseMatrix<double>& J, const Eige
       for (Long k = Rp[j]; k < Rp[j + 1]; ++k) {
         const int i = static_cast<int>(Ri[k]);
         if (i == j && Rx[k] != 0.0) ++diagonals;
-        if (i < tail_start_) {
+        if (i < tail_start_)
           head_entries_.emplace_back(i, j, Rx[k]);
-        } else if (i < tail_start_ + nc_) {
-          const int p = i - tail_start_;
-          if (j < tail_start_ + nc_)
-            window(p)[j - tail_start_] = Rx[k];
-          else
-            chainBlock(p)[j - tail_start_ - nc_] = Rx[k];
-        } else {
-          blockRow(i - tail_start_ - nc_)[j - tail_start_ - nc_] = Rx[k];
-        }
+        else
+          setFactorTailEntry(i, j, Rx[k]);
       }
     head_.resize(tail_start_, n_);
     head_.setFromTriplets(head_entries_.begin(), head_entries_.end());
@@ -335,18 +343,9 @@ bool SqrtInformation::setFromCholesky(int n, int tail_start, int chain_columns, 
         inner[k - Lp[0]] = static_cast<int>(Li[k]);
         values[k - Lp[0]] = Lx[k];
       }
-    } else if (j < tail_start_ + nc_) {
-      const int p = j - tail_start_;
-      for (long k = Lp[j]; k < Lp[j + 1]; ++k) {
-        const long i = Li[k];
-        if (i < tail_start_ + nc_)
-          window(p)[i - tail_start_] = Lx[k];
-        else
-          chainBlock(p)[i - tail_start_ - nc_] = Lx[k];
-      }
     } else {
-      double* r = blockRow(j - tail_start_ - nc_);
-      for (long k = Lp[j]; k < Lp[j + 1]; ++k) r[Li[k] - tail_start_ - nc_] = Lx[k];
+      for (long k = Lp[j]; k < Lp[j + 1]; ++k)
+        setFactorTailEntry(j, static_cast<int>(Li[k]), Lx[k]);
     }
   }
   outer[tail_start_] = static_cast<int>(head_nnz);
@@ -446,9 +445,7 @@ void SqrtInformation::addRow(const int* cols, const double* values, int count, d
       givens(a, b, &c, &s);
       rotate(c, s, r + k, win + k, width - k);
       rotate(c, s, rb, wb_.data(), nb_);
-      const double dk = d[chain_id_[p]];
-      d[chain_id_[p]] = c * dk + s * beta;
-      beta = c * beta - s * dk;
+      rotate(c, s, d + chain_id_[p], &beta, 1);
     }
     // The next group's entries become this window's first ones.
     for (int k = 0; k < kWindow; ++k) win[k] = k + dim < kWindow ? win[k + dim] : 0.0;
@@ -469,11 +466,19 @@ void SqrtInformation::addRow(const int* cols, const double* values, int count, d
     double c, s;
     givens(a, b, &c, &s);
     rotate(c, s, r + q, w + q, nb_ - q);
-    const double dq = d[block_id_[q]];
-    d[block_id_[q]] = c * dq + s * beta;
-    beta = c * beta - s * dq;
+    rotate(c, s, d + block_id_[q], &beta, 1);
   }
   // What is left (beta) is the row's residual after elimination: it does not enter the solve.
+}
+
+void SqrtInformation::solveChainRow(int p, const double* rhs, double* x) const {
+  const int g = groupOf(p), first = groups_[g].first, width = windowWidth(g), k = p - first;
+  const double* r = window(p);
+  const double* rb = chainBlock(p);
+  double s = rhs[chain_id_[p]];
+  for (int j = k + 1; j < width; ++j) s -= r[j] * x[chain_id_[first + j]];
+  for (int j = 0; j < nb_; ++j) s -= rb[j] * xb_[j];
+  x[chain_id_[p]] = s / r[k];
 }
 
 void SqrtInformation::backSubstitute(const double* rhs, double* x, bool all) const {
@@ -485,15 +490,7 @@ void SqrtInformation::backSubstitute(const double* rhs, double* x, bool all) con
     xb[q] = s / r[q];
     x[block_id_[q]] = xb[q];
   }
-  for (int p = nc_ - 1; p >= 0; --p) {
-    const int g = groupOf(p), first = groups_[g].first, width = windowWidth(g), k = p - first;
-    const double* r = window(p);
-    const double* rb = chainBlock(p);
-    double s = rhs[chain_id_[p]];
-    for (int j = k + 1; j < width; ++j) s -= r[j] * x[chain_id_[first + j]];
-    for (int j = 0; j < nb_; ++j) s -= rb[j] * xb[j];
-    x[chain_id_[p]] = s / r[k];
-  }
+  for (int p = nc_ - 1; p >= 0; --p) solveChainRow(p, rhs, x);
   if (!all) return;
   for (int i = tail_start_ - 1; i >= 0; --i) {
     double s = rhs[i], diag = 0.0;
@@ -518,15 +515,7 @@ void SqrtInformation::solveNewestGroup(Eigen::VectorXd* delta) const {
   double* x = delta->data();
   for (int q = 0; q < nb_; ++q) xb_[q] = x[block_id_[q]];
   const Group& g = groups_.back();
-  for (int k = g.dim - 1; k >= 0; --k) {
-    const int p = g.first + k;
-    const double* r = window(p);
-    const double* rb = chainBlock(p);
-    double s = d_[chain_id_[p]];
-    for (int j = k + 1; j < g.dim; ++j) s -= r[j] * x[chain_id_[g.first + j]];
-    for (int j = 0; j < nb_; ++j) s -= rb[j] * xb_[j];
-    x[chain_id_[p]] = s / r[k];
-  }
+  for (int p = g.first + g.dim - 1; p >= g.first; --p) solveChainRow(p, d_.data(), x);
 }
 
 void SqrtInformation::solveAll(Eigen::VectorXd* delta) const {

@@ -117,6 +117,12 @@ class SqrtInformation {
   void growD(int n);
   /// R x = rhs by back substitution over the tail (by id), then the head if `all`.
   void backSubstitute(const double* rhs, double* x, bool all) const;
+  /// x of chain row p's column from rhs, the later chain columns' x and the block's solution
+  /// by position in xb_.
+  void solveChainRow(int p, const double* rhs, double* x) const;
+  /// Entry (i, j) of R's tail (ids, i <= j) in the layout a factorisation leaves: one chain
+  /// group of nc_ columns, then the block.
+  void setFactorTailEntry(int i, int j, double value);
   /// The chain row at position p: its group, its window (entries for chain positions
   /// groups_[g].first + k) and its block entries.
   int groupOf(int p) const { return chain_group_[p]; }
