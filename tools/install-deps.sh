@@ -10,6 +10,6 @@ $SUDO apt-get install -y -qq --no-install-recommends \
   libeigen3-dev libceres-dev libsuitesparse-dev \
   libboost-program-options-dev libspdlog-dev nlohmann-json3-dev \
   libgtest-dev libgmock-dev libbenchmark-dev \
-  python3 python3-matplotlib \
+  python3 python3-matplotlib python3-pytest python3-scipy \
   clang-14 libclang-rt-14-dev >/dev/null
 echo "ocslam dependencies installed"
