@@ -34,6 +34,7 @@ set(OCSLAM_DATASET_TESTS
   "MrclamLoader.Mrclam7OdometryScaleLeaveOneOut"
   "MrclamLoader.Mrclam7ResectedStartAgreesWithVicon"
   "MrclamLoader.Mrclam1SurveyHasSubjects11And17Swapped"
+  "MrclamNoiseFit.Mrclam7LeaveOneOut"
   "FailedRuns.FejAndOcEkfOnMrclam7AreCaughtAndReportedNotAveraged"
   "Robots/MrclamEveryEstimator.*"
   "VictoriaParkRawLoader.GoldenCountsOnTheShippedFiles"
@@ -51,6 +52,7 @@ set(OCSLAM_APP_TESTS
   "MonteCarloApp.*"
   "ObservabilityApp.*"
   "OcslamMapApp.*"
+  "MrclamNoiseApp.ReplayAndMapJsonCarryTheNoiseUsed"
   "SimulatorApp.*"
   "ConvertApp.*"
   "BearingOnlyMonteCarlo.AppRunsTheTable2Scenario"
@@ -60,6 +62,8 @@ set(OCSLAM_APP_TESTS
   "Formats/Corpus.ALineOfSeveralMegabytesIsRejected/*"
   "FormatDetection.UndetectableInputsNameThePathAndWhatWasExpected"
   "ShardedMonteCarlo.*"
+  "PairedCompareApp.*"
+  "PerRunCpuTime.*"
   "TumTrajectory.ReplayWritesTumAndPose2dThatReadBack"
   "ResultTable.AppReadsReplayAndMonteCarloResultsAndReportsBadFiles"
   "Plots.*"
@@ -73,6 +77,7 @@ set(OCSLAM_APP_TESTS
 # app and dataset: runs an executable on a real dataset.
 set(OCSLAM_APP_DATASET_TESTS
   "RealDatasetReplay.*"
+  "MrclamNoiseApp.RealFoldersRecordTheNoiseInTheJson"
   "ConvertAppDataset.*"
   "Determinism.ReplayOfARealDatasetExcerptIsRepeatable"
   "Report.*"
@@ -99,3 +104,15 @@ file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/ocslam_tests_labels.cmake
      "endif()\n")
 set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES
              ${CMAKE_CURRENT_BINARY_DIR}/ocslam_tests_labels.cmake)
+
+# The report package's pytest tests (tests/python): every claim rule and the paired statistics
+# on fabricated data (unit), and the cross-checks that run ocslam-table or read the committed
+# reports (app). tests/python/run-pytest.sh picks a python3 that has pytest.
+add_test(NAME Pytest.ReportPackage
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/python/run-pytest.sh -m "not app")
+add_test(NAME Pytest.ReportCrossChecks
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/python/run-pytest.sh -m app)
+set_tests_properties(Pytest.ReportPackage PROPERTIES LABELS unit TIMEOUT 300
+                     ENVIRONMENT "OCSLAM_BUILD=${PROJECT_BINARY_DIR}")
+set_tests_properties(Pytest.ReportCrossChecks PROPERTIES LABELS app TIMEOUT 300
+                     ENVIRONMENT "OCSLAM_BUILD=${PROJECT_BINARY_DIR}")

@@ -91,6 +91,7 @@ TEST(MonteCarloApp, SameSeedSameJsonWhateverTheThreadCount) {
     for (auto& f : (*j)["filters"]) {
       f.erase("cpu_time_s");
       f.erase("cpu_time_per_run_s");
+      for (auto& r : f["per_run"]) r.erase("cpu_time_s");  // measured, not deterministic
     }
   }
   EXPECT_EQ(ja, jb);

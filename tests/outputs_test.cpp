@@ -157,6 +157,7 @@ nlohmann::json withoutMeasuredTimes(nlohmann::json j) {
   for (auto& f : j["filters"]) {
     f.erase("cpu_time_s");
     f.erase("cpu_time_per_run_s");
+    for (auto& r : f["per_run"]) r.erase("cpu_time_s");  // measured, not deterministic
   }
   return j;
 }

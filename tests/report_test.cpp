@@ -64,7 +64,10 @@ std::vector<std::string> lines(const std::string& text) {
 /// whose evidence holds such a figure. Figure lines are left out (they need matplotlib).
 std::string masked(const std::string& text) {
   static const std::regex timing(R"(-?[0-9][0-9.e+-]*\s?(s|µs|×)(?![A-Za-z])|n\^-?[0-9.]+)");
-  static const std::regex verdict(R"(\*\*(holds|does not hold|not measurable here)\*\*)");
+  static const std::regex verdict(
+      R"(\*\*(holds|does not hold|undecided|not testable here|not measurable here)\*\*)");
+  // A comparison row's side ("claimed", "other", "neither") is a verdict too.
+  static const std::regex side(R"(\| (claimed|other|neither) \|$)");
   static const std::regex claim_count(R"(^[0-9]+ claims: [0-9]+ hold)");
   // Which state sizes the full-UKF reaches within its time budget depends on the machine's
   // speed: the list of sizes and the cost table's empty cells are masked too.
@@ -85,7 +88,7 @@ std::string masked(const std::string& text) {
     if (std::regex_search(l, claim_count)) continue;
     std::string m = std::regex_replace(std::regex_replace(l, sizes, "over n = N"), timing, "T");
     if (in_cost) m = std::regex_replace(m, empty_cell, "| T ");
-    if (m != l) m = std::regex_replace(m, verdict, "V");
+    if (m != l) m = std::regex_replace(std::regex_replace(m, verdict, "V"), side, "| V |");
     out += m + "\n";
   }
   return out;
@@ -108,7 +111,8 @@ TEST_F(Report, QuickReportHasEverySectionTheClaimsAndTheFigures) {
   // a computed verdict; the same verdicts as report.json.
   const nlohmann::json j = nlohmann::json::parse(readFile(out_ + "/report.json"));
   ASSERT_GE(j.at("claims").size(), 10u);
-  const std::set<std::string> verdicts{"holds", "does not hold", "not measurable here"};
+  const std::set<std::string> verdicts{"holds", "does not hold", "undecided",
+                                       "not testable here", "not measurable here"};
   int holds = 0;
   for (const auto& c : j.at("claims")) {
     const std::string v = c.at("verdict");
@@ -117,6 +121,10 @@ TEST_F(Report, QuickReportHasEverySectionTheClaimsAndTheFigures) {
     EXPECT_FALSE(c.at("section").get<std::string>().empty());
     EXPECT_FALSE(c.at("rule").get<std::string>().empty());
     EXPECT_FALSE(c.at("evidence").get<std::string>().empty());
+    // A decided statistical claim carries its comparisons in the form of ocslam-table
+    // --compare --json (docs/outputs.md).
+    for (const auto& comp : c.at("comparisons"))
+      for (const char* key : {"a", "b", "n"}) EXPECT_TRUE(comp.contains(key)) << key;
     const std::string row = "| " + c.at("id").get<std::string>() + " | ";
     const auto at = md.find(row);
     ASSERT_NE(at, std::string::npos) << row;
@@ -150,7 +158,8 @@ TEST_F(Report, QuickReportHasEverySectionTheClaimsAndTheFigures) {
   }
   // The JSON of every study is beside the report.
   for (const char* f : {"json/table1.json", "json/table2.json", "json/table2-low-noise.json",
-                        "json/indoor.vs_map.json", "json/indoor.vs_truth.json", "json/cost.json",
+                        "json/indoor.vs_map.json", "json/indoor.vs_truth.json",
+                        "json/indoor-mc.json", "json/table1.seed4.json", "json/cost.json",
                         "json/observability.json"})
     EXPECT_TRUE(fs::exists(out_ + "/" + f)) << f;
   // A section whose dataset is absent says so instead of failing.

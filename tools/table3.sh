@@ -7,8 +7,9 @@
 # MRCLAM folder (default: DIR/mrclam7 and DIR/mrclam1) and every robot 1-5,
 #   1. ocslam-map with the surveyed landmarks LIST as KNOWN priors and the odometry calibrated
 #      on the other robots' Vicon (--odometry-scale auto; as recorded when the folder has no
-#      Vicon, and START then resected from the KNOWN landmarks), with the MAP's own error
-#      against Vicon when there is one;
+#      Vicon, and START then resected from the KNOWN landmarks) and the noise fitted on the
+#      other robots' Vicon (--mrclam-noise auto; mrclam7's fixed figures without Vicon), with
+#      the MAP's own error against Vicon when there is one;
 #   2. ocslam-replay of every filter scored against that MAP (the landmarks not given as KNOWN)
 #      and, when the folder has Vicon, against Vicon;
 # then one Markdown table per folder and reference (ocslam-table over the robots, mean ± std and
@@ -59,7 +60,7 @@ while [[ $# -gt 0 ]]; do
     --jobs) jobs="$2"; shift 2 ;;
     --no-plots) plots=0; shift ;;
     --max-poses) limit=(--max-poses "$2"); shift 2 ;;
-    -h|--help) sed -n '2,31p' "$0"; exit 0 ;;
+    -h|--help) sed -n '2,34p' "$0"; exit 0 ;;
     -*) echo "table3.sh: unknown option $1" >&2; exit 2 ;;
     *) folders+=("$1"); shift ;;
   esac
@@ -84,7 +85,7 @@ run_robot() {
   echo "table3.sh: $name robot $r: MAP ..." >&2
   t0=$(now)
   "$bin/ocslam-map" -q -i "$folder" --robot "$r" --known-landmarks "$kn" \
-    --odometry-scale "$scale" "${limit[@]}" --out "$tag.ref" --json "$tag.map.json" > "$tag.map.txt"
+    --odometry-scale "$scale" --mrclam-noise auto "${limit[@]}" --out "$tag.ref" --json "$tag.map.json" > "$tag.map.txt"
   t1=$(now); echo "map $(elapsed "$t0" "$t1")" >> "$tag.times"
   rm -f "$tag.vs_map.json"
   if python3 -c "import json,sys; sys.exit(0 if json.load(open(sys.argv[1]))['converged'] else 1)" \
@@ -92,7 +93,7 @@ run_robot() {
     echo "table3.sh: $name robot $r: filters vs MAP ..." >&2
     t0=$(now)
     "$bin/ocslam-replay" -q -i "$folder" --robot "$r" --known-landmarks "$kn" \
-      --odometry-scale "$scale" "${limit[@]}" -f "$filters" -r "$tag.ref" --landmarks unknown \
+      --odometry-scale "$scale" --mrclam-noise auto "${limit[@]}" -f "$filters" -r "$tag.ref" --landmarks unknown \
       --json "$tag.vs_map.json" > /dev/null
     t1=$(now); echo "vs_map $(elapsed "$t0" "$t1")" >> "$tag.times"
   else
@@ -102,7 +103,7 @@ run_robot() {
     echo "table3.sh: $name robot $r: filters vs Vicon ..." >&2
     t0=$(now)
     "$bin/ocslam-replay" -q -i "$folder" --robot "$r" --known-landmarks "$kn" \
-      --odometry-scale "$scale" "${limit[@]}" -f "$filters" --landmarks unknown \
+      --odometry-scale "$scale" --mrclam-noise auto "${limit[@]}" -f "$filters" --landmarks unknown \
       --json "$tag.vs_vicon.json" "${plot[@]}" > /dev/null
     t1=$(now); echo "vs_vicon $(elapsed "$t0" "$t1")" >> "$tag.times"
   fi
@@ -161,7 +162,7 @@ for folder in "${folders[@]}"; do
     [[ $vicon == 0 ]] || vs_vicon+=("$tag.vs_vicon.json")
   done
   {
-    echo "## $name (KNOWN landmarks $kn; odometry scale: $scale)"
+    echo "## $name (KNOWN landmarks $kn; odometry scale: $scale; noise: --mrclam-noise auto)"
     echo
     echo "### Against the MAP (landmarks not given as KNOWN)"
     echo

@@ -159,6 +159,12 @@ def describe(c):
         return "%s/%s CPU ratio: median %s [%s, %s] over %d repetitions (range %s-%s)" % (
             LABEL.get(c["a"], c["a"]), LABEL.get(c["b"], c["b"]), ratio(c["median"]),
             ratio(c["ci_low"]), ratio(c["ci_high"]), c["n"], ratio(c["min"]), ratio(c["max"]))
+    if c.get("margin") is not None:  # equivalence: B against A within the margin
+        return "%s against %s, %s: HL %s [%s, %s] (margin ±%s), p %s" % (
+            LABEL.get(c["b"], c["b"]), LABEL.get(c["a"], c["a"]), c["metric"],
+            fmt(c["estimate"], 2), fmt(c.get("holm_low", c["ci_low"]), 2),
+            fmt(c.get("holm_high", c["ci_high"]), 2), fmt(c["margin"], 2),
+            fmt(c["wilcoxon_p"], 2))
     return "%s vs %s, %s: %d/%d better, HL %s [%s, %s], p %s" % (
         LABEL.get(c["a"], c["a"]), LABEL.get(c["b"], c["b"]), c["metric"], c["wins"], c["n"],
         fmt(c["estimate"], 2), fmt(c.get("holm_low", c["ci_low"]), 2),

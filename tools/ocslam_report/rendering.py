@@ -239,10 +239,34 @@ def section_table3(rep, md):
                 fmt(te.get("position_rmse_m"), 3), fmt(te.get("aligned_position_rmse_m"), 3),
                 fmt(te.get("heading_rmse_rad"), 3)))
         md.append("The MAP references' own error (%s):\n\n" % folder + "\n".join(lines) + "\n")
+        md.append(mrclam_noise_table(folder, robots))
         if folder == "mrclam7":
             section_mrclam_ablation(m.get("ablation"), robots.get("1"), md)
         for rb in sorted(robots):
             md.append(figures_md(rep, "%s_r%s" % (folder, rb), "%s robot %s" % (folder, rb)))
+
+
+def mrclam_noise_table(folder, robots):
+    """The odometry scale and noise each robot's runs used (fitted leave-one-out from the other
+    robots' Vicon, or the fixed defaults: docs/datasets.md)."""
+    lines = ["| robot | odometry scale v, w | q_v (m²/s) | q_w (rad²/s) | σ_range (m) | "
+             "σ_bearing (rad) | noise from |", "|---|---|---|---|---|---|---|"]
+    for rb, x in sorted(robots.items()):
+        res = x.get("vs_vicon") or x.get("vs_map") or {}
+        sc, nz = res.get("mrclam_odometry_scale") or {}, res.get("mrclam_noise") or {}
+        if not nz:
+            continue
+        src = nz.get("source", "-")
+        if nz.get("robots"):
+            src += " (robots %s)" % ", ".join(str(r) for r in nz["robots"])
+        lines.append("| %s | %s, %s | %s | %s | %s | %s | %s |" % (
+            rb, fmt(sc.get("v_scale"), 4), fmt(sc.get("w_scale"), 4), fmt(nz.get("q_v"), 3),
+            fmt(nz.get("q_w"), 3), fmt(nz.get("sigma_range"), 3),
+            fmt(nz.get("sigma_bearing"), 3), src))
+    if len(lines) == 2:
+        return ""
+    return ("The calibration each robot's runs used (%s; a robot's own Vicon never sets its "
+            "scale or noise):\n\n" % folder + "\n".join(lines) + "\n")
 
 
 def section_mrclam_ablation(ab, table3_run, md):

@@ -97,7 +97,8 @@ def run_mrclam(rep):
     argv = ["bash", os.path.join(ROOT, "tools", "table3.sh"), "--out", out,
             "--robots", rep.size("mrclam_robots"), "--datasets", rep.args.datasets,
             "--jobs", str(rep.args.threads)]
-    rep.runner.run("mrclam", argv + rep.limit("mrclam_max_poses") + folders, "mrclam.txt")
+    rep.runner.run("mrclam", argv + rep.limit("mrclam_max_poses") + folders, "mrclam.txt",
+                   env=env)
     res = {"folders": {}}
     for folder in folders:
         name = os.path.basename(folder)

@@ -100,7 +100,8 @@ int runMap(MapCommand c) {
         "victoria-raw has no landmark correspondences; the batch MAP needs known ids "
         "(use the victoria-isam graph)");
   spdlog::info("loading {} ({})", c.input.path, io::datasetFormatName(format));
-  const core::Recording rec = loadInput(c.input, format).recording;
+  MrclamSettings mrclam;
+  const core::Recording rec = loadInput(c.input, format, &mrclam).recording;
   spdlog::info("{} poses, {} landmarks, {} measurements; motion {}, measurement {}",
                rec.steps.size(), rec.landmarkCount(), rec.measurementCount(), rec.motion->name(),
                rec.measurement->name());
@@ -140,9 +141,12 @@ int runMap(MapCommand c) {
     batch::writeMapReference(
         result, c.out_path,
         truth_error ? output::referenceTruthErrorComment(*truth_error) : std::string());
-  if (!c.json_path.empty())
-    output::writeJson(c.json_path, output::mapJson(c.input.path, io::datasetFormatName(format),
-                                                   result, truth_error));
+  if (!c.json_path.empty()) {
+    nlohmann::json j =
+        output::mapJson(c.input.path, io::datasetFormatName(format), result, truth_error);
+    addMrclamSettingsJson(mrclam, &j);  // the MRCLAM calibration used, if any
+    output::writeJson(c.json_path, j);
+  }
   logWritten(batch.commit());
   return kExitOk;
 }

@@ -21,7 +21,8 @@ int runReplay(ReplayCommand c) {
   if (!c.reference.gps_path.empty() && c.reference.gps_path != "dataset")
     io::registerInputPath(c.reference.gps_path);
   const io::DatasetFormat fmt = inputFormat(c.input);
-  const io::Dataset data = loadInput(c.input, fmt);
+  MrclamSettings mrclam;
+  const io::Dataset data = loadInput(c.input, fmt, &mrclam);
   const core::Recording& rec = data.recording;
   const std::optional<eval::Reference> reference = replay::selectReference(data, c.reference);
   const eval::Reference* ref = reference ? &*reference : nullptr;
@@ -61,9 +62,12 @@ int runReplay(ReplayCommand c) {
 
   {
     io::OutputBatch batch;  // the JSON, the CSVs and the TUM files appear together
-    if (!c.json_path.empty())
-      output::writeJson(c.json_path, output::replayJson(c.input.path, io::datasetFormatName(fmt),
-                                                        rec, ref, runs));
+    if (!c.json_path.empty()) {
+      nlohmann::json j =
+          output::replayJson(c.input.path, io::datasetFormatName(fmt), rec, ref, runs);
+      addMrclamSettingsJson(mrclam, &j);  // the MRCLAM calibration used, if any
+      output::writeJson(c.json_path, j);
+    }
     if (!c.out_dir.empty()) output::writeReplayCsvs(c.out_dir, runs, ref);
     if (!c.tum_dir.empty()) {
       for (const auto& run : runs) output::writeTrajectoryTum(c.tum_dir, run);

@@ -4,6 +4,7 @@
 #include <cfloat>
 #include <climits>
 #include <cmath>
+#include <cstddef>
 #include <filesystem>
 #include <map>
 #include <memory>
@@ -490,53 +491,127 @@ core::Recording loadMrclam(const std::string& dir, const MrclamOptions& options,
 
 namespace ocslam::io {
 
+namespace {
+
+/// One window of an odometry fit: the commanded v and w integrated over it, the Vicon forward
+/// displacement (along the mid-window heading) and wrapped heading change, and the largest
+/// spacing of the Vicon samples that cover it.
+struct OdometryWindow {
+  double iv = 0.0, iw = 0.0, forward = 0.0, turned = 0.0, vicon_gap = 0.0;
+};
+
+/// Largest spacing of consecutive Vicon rows over [a, b] (the rows bracketing a and b
+/// included); `cursor` only moves forward, so a and b must not decrease between calls.
+double viconGap(const std::vector<ViconRow>& rows, std::size_t* cursor, double a, double b) {
+  while (*cursor + 1 < rows.size() && rows[*cursor + 1].t <= a) ++*cursor;
+  double gap = 0.0;
+  for (std::size_t j = *cursor; j + 1 < rows.size() && rows[j].t < b; ++j)
+    gap = std::max(gap, rows[j + 1].t - rows[j].t);
+  return gap;
+}
+
+/// Consecutive windows of `window_s` over the time both the odometry and the Vicon track cover
+/// (windows with a non-finite Vicon motion are left out).
+std::vector<OdometryWindow> odometryWindows(const std::vector<OdometryRow>& odo,
+                                            const std::vector<ViconRow>& vicon, double window_s) {
+  std::vector<OdometryWindow> out;
+  if (odo.size() < 2 || vicon.size() < 2) return out;
+  ViconInterpolator track(vicon);
+  const double t0 = std::max(odo.front().t, vicon.front().t);
+  const double t1 = std::min(odo.back().t, vicon.back().t);
+  std::size_t i = 0;       // the odometry row in force at the window's start
+  std::size_t gap_at = 0;  // viconGap's cursor
+  for (double a = t0; a + window_s <= t1; a += window_s) {
+    const double b = a + window_s;
+    OdometryWindow w;
+    // Commanded v and w integrated over [a, b]: each row holds until the next one.
+    while (i + 1 < odo.size() && odo[i + 1].t <= a) ++i;
+    for (std::size_t j = i; j < odo.size() && odo[j].t < b; ++j) {
+      const double s = std::max(a, odo[j].t);
+      const double e = j + 1 < odo.size() ? std::min(b, odo[j + 1].t) : b;
+      if (e > s) {
+        w.iv += odo[j].v * (e - s);
+        w.iw += odo[j].w * (e - s);
+      }
+    }
+    bool clamped = false;
+    int line = 0;
+    const core::Pose2 pa = track.at(a, &clamped, &line), pb = track.at(b, &clamped, &line);
+    const double mid = pa(2) + 0.5 * core::wrapAngle(pb(2) - pa(2));
+    w.forward = (pb - pa).head<2>().dot(Eigen::Vector2d(std::cos(mid), std::sin(mid)));
+    w.turned = core::wrapAngle(pb(2) - pa(2));
+    w.vicon_gap = viconGap(vicon, &gap_at, a, b);
+    if (!std::isfinite(w.forward) || !std::isfinite(w.turned)) continue;
+    out.push_back(w);
+  }
+  return out;
+}
+
+/// The robots other than `excluded` whose ground-truth file exists.
+std::vector<int> robotsWithTruth(const std::string& dir, int excluded) {
+  std::vector<int> out;
+  for (int r = 1; r <= kRobotCount; ++r)
+    if (r != excluded &&
+        std::filesystem::exists(dir + "/Robot" + std::to_string(r) + "_Groundtruth.dat"))
+      out.push_back(r);
+  return out;
+}
+
+double median(std::vector<double> x) {
+  const std::size_t n = x.size() / 2;
+  std::nth_element(x.begin(), x.begin() + static_cast<std::ptrdiff_t>(n), x.end());
+  const double upper = x[n];
+  if (x.size() % 2 == 1) return upper;
+  return 0.5 * (upper + *std::max_element(x.begin(), x.begin() + static_cast<std::ptrdiff_t>(n)));
+}
+
+double rms(const std::vector<double>& r) {
+  double sum_sq = 0.0;
+  for (double x : r) sum_sq += x * x;
+  return std::sqrt(sum_sq / static_cast<double>(r.size()));
+}
+
+/// RMS (about 0) of the residuals within kNoiseOutlierSigmas robust sigmas of their median;
+/// `rejected` counts the others. Nothing is rejected when the MAD is 0.
+double robustRms(const std::vector<double>& r, int* rejected) {
+  *rejected = 0;
+  const double m = median(r);
+  std::vector<double> dev(r.size());
+  for (std::size_t i = 0; i < r.size(); ++i) dev[i] = std::abs(r[i] - m);
+  const double bound = kNoiseOutlierSigmas * 1.4826 * median(dev);
+  double sum_sq = 0.0;
+  int kept = 0;
+  for (std::size_t i = 0; i < r.size(); ++i) {
+    if (bound > 0.0 && dev[i] > bound) {
+      ++*rejected;
+      continue;
+    }
+    sum_sq += r[i] * r[i];
+    ++kept;
+  }
+  return std::sqrt(sum_sq / kept);
+}
+
+}  // namespace
+
 OdometryScale fitOdometryScale(const std::string& dir, int excluded_robot) {
   OdometryScale fit;
   double cv = 0, mv = 0, cw = 0, mw = 0;  // sum c m and sum c^2 of v and of w
-  for (int r = 1; r <= kRobotCount; ++r) {
-    if (r == excluded_robot) continue;
+  for (int r : robotsWithTruth(dir, excluded_robot)) {
     const std::string robot = dir + "/Robot" + std::to_string(r);
-    if (!std::filesystem::exists(robot + "_Groundtruth.dat") ||
-        !std::filesystem::exists(robot + "_Odometry.dat"))
-      continue;
+    if (!std::filesystem::exists(robot + "_Odometry.dat")) continue;
     MrclamReport unused;
-    const std::vector<OdometryRow> odo = readOdometry(robot + "_Odometry.dat", &unused);
-    const std::vector<ViconRow> vicon = readVicon(robot + "_Groundtruth.dat");
-    if (odo.size() < 2 || vicon.size() < 2) continue;
-    ViconInterpolator track(vicon);
-    const double t0 = std::max(odo.front().t, vicon.front().t);
-    const double t1 = std::min(odo.back().t, vicon.back().t);
-    std::size_t i = 0;  // the odometry row in force at the window's start
-    int windows = 0;
-    for (double a = t0; a + 1.0 <= t1; a += 1.0) {
-      const double b = a + 1.0;
-      // Commanded v and w integrated over [a, b]: each row holds until the next one.
-      double iv = 0, iw = 0;
-      while (i + 1 < odo.size() && odo[i + 1].t <= a) ++i;
-      for (std::size_t j = i; j < odo.size() && odo[j].t < b; ++j) {
-        const double s = std::max(a, odo[j].t);
-        const double e = j + 1 < odo.size() ? std::min(b, odo[j + 1].t) : b;
-        if (e > s) {
-          iv += odo[j].v * (e - s);
-          iw += odo[j].w * (e - s);
-        }
-      }
-      bool clamped = false;
-      int line = 0;
-      const core::Pose2 pa = track.at(a, &clamped, &line), pb = track.at(b, &clamped, &line);
-      const double mid = pa(2) + 0.5 * core::wrapAngle(pb(2) - pa(2));
-      const double forward = (pb - pa).head<2>().dot(Eigen::Vector2d(std::cos(mid), std::sin(mid)));
-      const double turned = core::wrapAngle(pb(2) - pa(2));
-      if (!std::isfinite(forward) || !std::isfinite(turned)) continue;
-      cv += iv * forward;
-      mv += iv * iv;
-      cw += iw * turned;
-      mw += iw * iw;
-      ++windows;
+    const std::vector<OdometryWindow> windows = odometryWindows(
+        readOdometry(robot + "_Odometry.dat", &unused), readVicon(robot + "_Groundtruth.dat"), 1.0);
+    for (const OdometryWindow& w : windows) {
+      cv += w.iv * w.forward;
+      mv += w.iv * w.iv;
+      cw += w.iw * w.turned;
+      mw += w.iw * w.iw;
     }
-    if (windows > 0) {
+    if (!windows.empty()) {
       fit.robots.push_back(r);
-      fit.windows += windows;
+      fit.windows += static_cast<int>(windows.size());
     }
   }
   if (fit.robots.empty() || mv <= 0 || mw <= 0)
@@ -545,6 +620,74 @@ OdometryScale fitOdometryScale(const std::string& dir, int excluded_robot) {
                            "fit the odometry scale on (--odometry-scale auto)");
   fit.v_scale = cv / mv;
   fit.w_scale = cw / mw;
+  return fit;
+}
+
+MrclamNoise fitMrclamNoise(const std::string& dir, int excluded_robot, const OdometryScale& scale) {
+  MrclamNoise fit;
+  fit.window_s = 1.0;
+  const std::vector<int> candidates = robotsWithTruth(dir, excluded_robot);
+  std::vector<double> rv, rw, rr, rb;  // residuals of v, w (per window), range, bearing
+  if (!candidates.empty()) {
+    const std::map<int, int> subject_of = readBarcodes(dir + "/Barcodes.dat");
+    const std::map<int, Eigen::Vector2d> landmarks =
+        readLandmarkTruth(dir + "/Landmark_Groundtruth.dat");
+    for (int r : candidates) {
+      const std::string robot = dir + "/Robot" + std::to_string(r);
+      const std::vector<ViconRow> vicon = readVicon(robot + "_Groundtruth.dat");
+      bool used = false;
+      if (std::filesystem::exists(robot + "_Odometry.dat")) {
+        MrclamReport unused;
+        for (const OdometryWindow& w :
+             odometryWindows(readOdometry(robot + "_Odometry.dat", &unused), vicon, fit.window_s)) {
+          if (w.vicon_gap > kMaxViconGap) {
+            ++fit.windows_vicon_gap;
+            continue;
+          }
+          rv.push_back(w.forward - scale.v_scale * w.iv);
+          rw.push_back(core::wrapAngle(w.turned - scale.w_scale * w.iw));
+          ++fit.windows;
+          used = true;
+        }
+      }
+      if (std::filesystem::exists(robot + "_Measurement.dat")) {
+        MrclamReport unused;
+        ViconInterpolator track(vicon);
+        std::size_t gap_at = 0;
+        for (const Sighting& s : readSightings(robot + "_Measurement.dat", subject_of, &unused)) {
+          const auto lm = landmarks.find(s.subject);
+          if (lm == landmarks.end()) continue;  // a barcode of a landmark the survey lacks
+          bool clamped = false;
+          int line = 0;
+          const core::Pose2 x = track.at(s.t, &clamped, &line);
+          if (clamped || viconGap(vicon, &gap_at, s.t, s.t) > kMaxViconGap) {
+            ++fit.measurements_vicon_gap;
+            continue;
+          }
+          const Eigen::Vector2d d = lm->second - x.head<2>();
+          rr.push_back(s.range - d.norm());
+          rb.push_back(core::wrapAngle(s.bearing - std::atan2(d.y(), d.x()) + x(2)));
+          ++fit.measurements;
+          used = true;
+        }
+      }
+      if (used) fit.robots.push_back(r);
+    }
+  }
+  if (rv.empty() || rr.empty())
+    throw core::InputError(dir, 0,
+                           "expected another robot with Robot<N>_Groundtruth.dat, odometry and "
+                           "landmark sightings to fit the noise on (--mrclam-noise auto)");
+  const double qv = robustRms(rv, &fit.velocity_windows_rejected);
+  const double qw = robustRms(rw, &fit.turn_rate_windows_rejected);
+  fit.velocity_noise_density = qv * qv / fit.window_s;
+  fit.turn_rate_noise_density = qw * qw / fit.window_s;
+  fit.sigma_range = robustRms(rr, &fit.range_rejected);
+  fit.sigma_bearing = robustRms(rb, &fit.bearing_rejected);
+  fit.velocity_noise_density_untrimmed = rms(rv) * rms(rv) / fit.window_s;
+  fit.turn_rate_noise_density_untrimmed = rms(rw) * rms(rw) / fit.window_s;
+  fit.sigma_range_untrimmed = rms(rr);
+  fit.sigma_bearing_untrimmed = rms(rb);
   return fit;
 }
 

@@ -26,12 +26,15 @@ struct MrclamOptions {
   /// Split any interval between consecutive poses that is longer than this (s) into equal
   /// sub-steps holding the same control (0: never split).
   double max_pose_gap = 0.0;
-  /// White-noise spectral densities of the odometry errors, measured against Vicon on
-  /// mrclam7 (SOURCE.md): q_v in m^2/s and q_w in rad^2/s. A step of length dt gets
-  /// Q = diag(q_v / dt, q_w / dt), i.e. sv = sqrt(q_v / dt), sw = sqrt(q_w / dt).
+  /// White-noise spectral densities of the odometry errors: q_v in m^2/s and q_w in rad^2/s.
+  /// A step of length dt gets Q = diag(q_v / dt, q_w / dt), i.e. sv = sqrt(q_v / dt),
+  /// sw = sqrt(q_w / dt). These defaults, and the two sigmas below, are the figures SOURCE.md
+  /// gives for mrclam7 from Vicon residuals of all its robots, the graded robot's own
+  /// included: fitMrclamNoise fits them leave-one-out instead (docs/datasets.md, "MRCLAM
+  /// noise calibration").
   double velocity_noise_density = 1.5e-4;
   double turn_rate_noise_density = 1.9e-3;
-  double sigma_range = 0.125;     ///< m (residuals against Vicon, SOURCE.md)
+  double sigma_range = 0.125;     ///< m
   double sigma_bearing = 0.0275;  ///< rad
   /// Where START comes from (docs/datasets.md, "START without Vicon").
   enum class Start {
@@ -77,6 +80,49 @@ struct OdometryScale {
 /// windows of those robots. Never uses the excluded robot's truth. Throws core::InputError if no
 /// other robot has ground truth.
 OdometryScale fitOdometryScale(const std::string& dir, int excluded_robot);
+
+/// Odometry and measurement noise fitted against Vicon (docs/datasets.md, "MRCLAM noise
+/// calibration"), and what the fit used.
+struct MrclamNoise {
+  double velocity_noise_density = 0.0;   ///< q_v (m^2/s)
+  double turn_rate_noise_density = 0.0;  ///< q_w (rad^2/s)
+  double sigma_range = 0.0;              ///< m
+  double sigma_bearing = 0.0;            ///< rad
+  std::vector<int> robots;               ///< the robots the fit used
+  double window_s = 0.0;                 ///< the odometry windows' length (s)
+  int windows = 0;                       ///< windows with Vicon throughout, before outliers
+  int windows_vicon_gap = 0;             ///< windows dropped for a Vicon gap
+  int velocity_windows_rejected = 0;     ///< outliers of the v residual (of `windows`)
+  int turn_rate_windows_rejected = 0;    ///< outliers of the w residual (of `windows`)
+  int measurements = 0;                  ///< landmark sightings with Vicon, before outliers
+  int measurements_vicon_gap = 0;        ///< sightings dropped for a Vicon gap or no Vicon
+  int range_rejected = 0;                ///< outliers of the range residual
+  int bearing_rejected = 0;              ///< outliers of the bearing residual
+  /// The same four figures with no residual rejected (SOURCE.md's figures reject none).
+  double velocity_noise_density_untrimmed = 0.0, turn_rate_noise_density_untrimmed = 0.0;
+  double sigma_range_untrimmed = 0.0, sigma_bearing_untrimmed = 0.0;
+};
+
+/// The Vicon sample spacing (s) above which the fit treats the track as having a gap.
+inline constexpr double kMaxViconGap = 0.1;
+/// The fit rejects a residual more than this many robust sigmas (1.4826 MAD) from the median.
+inline constexpr double kNoiseOutlierSigmas = 5.0;
+
+/// Fits the noise of MrclamOptions on every robot of `dir` except `excluded_robot` that has a
+/// ground-truth file; never reads the excluded robot's files.
+///   * Odometry: consecutive 1 s windows as in fitOdometryScale, without those in which two
+///     consecutive Vicon samples are more than kMaxViconGap apart. Per window, the residual of
+///     the Vicon forward displacement against the integrated commanded v times scale.v_scale,
+///     and of the wrapped Vicon heading change against the integrated w times scale.w_scale;
+///     q = mean(residual^2) / window length over the windows that are not outliers.
+///   * Measurements: every landmark sighting (of a subject in the survey) against the range and
+///     bearing predicted from the Vicon pose interpolated at its time and the surveyed position,
+///     without sightings outside the track or between samples more than kMaxViconGap apart;
+///     sigma = RMS of the residuals that are not outliers.
+/// Outliers: residuals more than kNoiseOutlierSigmas robust sigmas (1.4826 times the median
+/// absolute deviation) from the median, each quantity on its own (none when the MAD is 0).
+/// Throws core::InputError if no other robot has ground truth with odometry and sightings.
+MrclamNoise fitMrclamNoise(const std::string& dir, int excluded_robot, const OdometryScale& scale);
 
 /// START resected from the KNOWN landmarks' first sightings (docs/datasets.md, "START without
 /// Vicon").

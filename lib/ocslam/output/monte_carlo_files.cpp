@@ -41,6 +41,7 @@ nlohmann::json runRecordJson(const replay::RunRecord& r) {
   j[keys::kSeed] = r.seed;
   j[keys::kFailed] = r.failed;
   j[keys::kDiverged] = r.diverged;
+  j[keys::kCpuTime] = r.cpu_time_s ? nlohmann::json(*r.cpu_time_s) : nlohmann::json(nullptr);
   if (r.failed)
     for (const char* k :
          {keys::kPositionRmse, keys::kHeadingRmse, keys::kPoseNees, keys::kLandmarkRmse,

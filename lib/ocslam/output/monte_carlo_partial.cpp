@@ -208,6 +208,12 @@ Partial loadPartialFields(const std::string& path, const nlohmann::json& j) {
       r.seed = field<std::uint64_t>(rj, keys::kSeed, path, "a seed");
       r.failed = field<bool>(rj, keys::kFailed, path, "true or false");
       r.diverged = field<bool>(rj, keys::kDiverged, path, "true or false");
+      // The run's CPU time: absent or null in partials written before it was recorded.
+      if (rj.contains(keys::kCpuTime) && !rj[keys::kCpuTime].is_null()) {
+        r.cpu_time_s = field<double>(rj, keys::kCpuTime, path, "a number");
+        if (!(*r.cpu_time_s >= 0))
+          throw core::InputError(path, 0, e.name + ": expected a non-negative per_run cpu_time_s");
+      }
       if (!r.failed) {
         r.errors.robot_position_rmse_m = field<double>(rj, keys::kPositionRmse, path, "a number");
         r.errors.robot_heading_rmse_rad = field<double>(rj, keys::kHeadingRmse, path, "a number");

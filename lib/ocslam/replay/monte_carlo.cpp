@@ -86,6 +86,7 @@ MonteCarloResult runMonteCarlo(const std::function<core::Recording(std::uint64_t
       record.run = out.run;
       record.seed = out.seed;
       record.failed = out.failed[e];
+      record.cpu_time_s = out.cpu[e];
       if (out.failed[e]) {
         ++r.failed_runs;  // a failed run is counted, not averaged in
       } else {

@@ -6,6 +6,7 @@
 
 #include <cstdint>
 #include <functional>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -34,6 +35,9 @@ struct RunRecord {
   eval::ErrorSummary errors;  ///< this run's own averages over its steps (zero when failed)
   bool failed = false;        ///< the numerical health checks failed (left out of everything)
   bool diverged = false;      ///< eval::hasDiverged on its pose NEES (kept in the means)
+  /// The thread CPU time of this estimator's calls in this run (failed runs too); absent only
+  /// when read back from a partial written before it was recorded (docs/outputs.md).
+  std::optional<double> cpu_time_s;
 };
 
 struct MonteCarloEstimatorResult {
