@@ -111,8 +111,8 @@ TEST_F(Report, QuickReportHasEverySectionTheClaimsAndTheFigures) {
   // a computed verdict; the same verdicts as report.json.
   const nlohmann::json j = nlohmann::json::parse(readFile(out_ + "/report.json"));
   ASSERT_GE(j.at("claims").size(), 10u);
-  const std::set<std::string> verdicts{"holds", "does not hold", "undecided",
-                                       "not testable here", "not measurable here"};
+  const std::set<std::string> verdicts{"holds", "does not hold", "undecided", "not testable here",
+                                       "not measurable here"};
   int holds = 0;
   for (const auto& c : j.at("claims")) {
     const std::string v = c.at("verdict");
@@ -157,10 +157,10 @@ TEST_F(Report, QuickReportHasEverySectionTheClaimsAndTheFigures) {
     EXPECT_GE(shown, 8);
   }
   // The JSON of every study is beside the report.
-  for (const char* f : {"json/table1.json", "json/table2.json", "json/table2-low-noise.json",
-                        "json/indoor.vs_map.json", "json/indoor.vs_truth.json",
-                        "json/indoor-mc.json", "json/table1.seed4.json", "json/cost.json",
-                        "json/observability.json"})
+  for (const char* f :
+       {"json/table1.json", "json/table2.json", "json/table2-low-noise.json",
+        "json/indoor.vs_map.json", "json/indoor.vs_truth.json", "json/indoor-mc.json",
+        "json/table1.seed4.json", "json/cost.json", "json/observability.json"})
     EXPECT_TRUE(fs::exists(out_ + "/" + f)) << f;
   // A section whose dataset is absent says so instead of failing.
   if (!datasetAvailable("victoria_park_raw")) {
