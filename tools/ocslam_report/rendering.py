@@ -283,18 +283,20 @@ def section_mrclam_ablation(ab, table3_run, md):
         return "-" if v is None else "%s (NEES %s)" % (fmt(v, 3), fmt(metric(
             res, n, "robot_pose_nees"), 3))
 
-    lines = ["| mrclam7 robot 1 against Vicon | odometry as recorded | `--odometry-scale auto` | "
-             "auto + the KNOWN landmarks |", "|---|---|---|---|",
-             "| MAP position RMSE, as solved (aligned) (m) | %s (%s) | - | %s (%s) |" % (
+    fixed = ab.get("fixed_noise")
+    lines = ["| mrclam7 robot 1 against Vicon | odometry as recorded, fixed noise | "
+             "`--odometry-scale auto`, fixed noise | auto scale, leave-one-out noise (Table III) "
+             "| the same + the KNOWN landmarks |", "|---|---|---|---|---|",
+             "| MAP position RMSE, as solved (aligned) (m) | %s (%s) | - | - | %s (%s) |" % (
                  fmt(pe.get("position_rmse_m"), 3), fmt(pe.get("aligned_position_rmse_m"), 3),
                  fmt(known.get("position_rmse_m"), 3),
                  fmt(known.get("aligned_position_rmse_m"), 3))]
     for n in ("oc-ukf", "std-ekf", "std-ukf"):
-        lines.append("| %s position RMSE (m) | %s | %s | - |" % (LABEL[n], filt(rec, n),
-                                                                  filt(auto, n)))
-    md.append("What the odometry calibration and the surveyed landmarks do (docs/datasets.md): "
-              "the filters do not use KNOWN landmarks, so their column is the same with or "
-              "without them.\n\n" + "\n".join(lines) + "\n")
+        lines.append("| %s position RMSE (m) | %s | %s | %s | - |" % (
+            LABEL[n], filt(rec, n), filt(fixed, n), filt(auto, n)))
+    md.append("What the odometry calibration, the leave-one-out noise and the surveyed landmarks "
+              "do (docs/datasets.md): the filters do not use KNOWN landmarks, so their column is "
+              "the same with or without them.\n\n" + "\n".join(lines) + "\n")
 
 
 def section_table4(rep, md):
