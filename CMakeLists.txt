@@ -31,6 +31,11 @@ find_package(nlohmann_json 3.10 REQUIRED)
 find_package(Threads REQUIRED)
 
 add_compile_options(-Wall -Wextra)
+# CI builds with warnings as errors (README's test command); a local build only warns.
+option(OCSLAM_WERROR "Treat compiler warnings as errors" OFF)
+if(OCSLAM_WERROR)
+  add_compile_options(-Werror)
+endif()
 # GCC 12 reports false "may be used uninitialized" warnings inside Eigen for fixed-capacity
 # (Dynamic with a maximum) vectors; they are not in ocslam code.
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")

@@ -55,16 +55,16 @@ ocslam_layer(models DEPS core)
 ocslam_layer(io DEPS core models PUBLIC_LIBS nlohmann_json::nlohmann_json)
 ocslam_layer(sim DEPS core models)
 ocslam_layer(estimators DEPS core models)
-ocslam_layer(association DEPS core models estimators)
-ocslam_layer(eval DEPS core models estimators PUBLIC_LIBS nlohmann_json::nlohmann_json)
+ocslam_layer(association DEPS core estimators)
+ocslam_layer(eval DEPS core estimators PUBLIC_LIBS nlohmann_json::nlohmann_json)
 ocslam_layer(batch DEPS core models io estimators PRIVATE_LIBS Ceres::ceres SuiteSparse::CCOLAMD SuiteSparse::SPQR SuiteSparse::CHOLMOD)
 ocslam_layer(registry DEPS estimators batch)
-ocslam_layer(replay DEPS core models io sim estimators association eval batch registry
+ocslam_layer(replay DEPS core io estimators association eval batch registry
              PUBLIC_LIBS Threads::Threads nlohmann_json::nlohmann_json)
 # Every file ocslam writes, and the readers of its own result files (docs/outputs.md).
-ocslam_layer(output DEPS io eval replay PUBLIC_LIBS nlohmann_json::nlohmann_json)
+ocslam_layer(output DEPS core io eval batch replay PUBLIC_LIBS nlohmann_json::nlohmann_json)
 target_compile_definitions(ocslam_output PRIVATE OCSLAM_VERSION="${PROJECT_VERSION}")
-ocslam_layer(app DEPS io eval batch replay output PUBLIC_LIBS Boost::program_options
+ocslam_layer(app DEPS core io sim estimators eval batch registry replay output PUBLIC_LIBS Boost::program_options
              PRIVATE_LIBS spdlog::spdlog)
 # Where --plot finds tools/plot_ocslam.py (app/plot.h; $OCSLAM_TOOLS_DIR overrides).
 target_compile_definitions(ocslam_app PRIVATE OCSLAM_TOOLS_DIR="${PROJECT_SOURCE_DIR}/tools")

@@ -116,3 +116,14 @@ set_tests_properties(Pytest.ReportPackage PROPERTIES LABELS unit TIMEOUT 300
                      ENVIRONMENT "OCSLAM_BUILD=${PROJECT_BINARY_DIR}")
 set_tests_properties(Pytest.ReportCrossChecks PROPERTIES LABELS app TIMEOUT 300
                      ENVIRONMENT "OCSLAM_BUILD=${PROJECT_BINARY_DIR}")
+
+# Every test case that runs an app or reads the datasets is in a tier list above that fits it
+# (tests/README.md); tests/check_tiers.py reads the test sources and this file.
+find_program(OCSLAM_PYTHON3 NAMES python3)
+if(OCSLAM_PYTHON3)
+  add_test(NAME TierCheck.EveryAppAndDatasetTestHasAFittingTier
+           COMMAND ${OCSLAM_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/check_tiers.py
+                   ${CMAKE_CURRENT_SOURCE_DIR})
+  set_tests_properties(TierCheck.EveryAppAndDatasetTestHasAFittingTier PROPERTIES LABELS unit
+                       TIMEOUT 60)
+endif()

@@ -129,24 +129,28 @@ TEST(EstimatorRegistry, UnknownNamesAreRefusedWithTheValidOnes) {
 }
 
 TEST(EstimatorRegistry, AllIsTheInAllRowsTheRecordingSupports) {
+  // Written out by hand from the docs, not from the rows' flags: `all` is every estimator the
+  // input supports except isam-like (docs/cli.md, docs/estimators.md), in report order, and the
+  // Ideal-EKF is the one that refuses a recording without TRUTH lines (docs/conventions.md).
+  const std::vector<std::string> with_truth = {"ideal-ekf", "std-ekf", "fej-ekf", "oc-ekf",
+                                               "std-ukf",   "oc-ukf",  "full-ukf"};
+  const std::vector<std::string> without_truth = {"std-ekf", "fej-ekf", "oc-ekf",
+                                                  "std-ukf", "oc-ukf",  "full-ukf"};
+  EXPECT_EQ(registry::parseEstimatorList("all", true), with_truth);
+  EXPECT_EQ(registry::parseEstimatorList("all", false), without_truth);
+  // Named ones follow "all"; repeats are dropped.
   for (const bool has_truth : {true, false}) {
-    std::vector<std::string> expected;
-    for (const EstimatorDescriptor& d : registry::estimatorDescriptors())
-      if (d.in_all && (has_truth || !d.needs_truth)) expected.push_back(d.name);
-    EXPECT_EQ(registry::parseEstimatorList("all", has_truth), expected) << has_truth;
-    // Named ones follow "all"; repeats are dropped.
-    for (const EstimatorDescriptor& d : registry::estimatorDescriptors())
-      if (!d.in_all && (has_truth || !d.needs_truth)) {
-        std::vector<std::string> list = expected;
-        list.push_back(d.name);
-        EXPECT_EQ(registry::parseEstimatorList("all," + d.name + ",all", has_truth), list);
-      }
+    std::vector<std::string> list = has_truth ? with_truth : without_truth;
+    list.push_back("isam-like");
+    EXPECT_EQ(registry::parseEstimatorList("all,isam-like,all", has_truth), list) << has_truth;
+    EXPECT_EQ(registry::parseEstimatorList("isam-like,all", has_truth).front(), "isam-like");
   }
-  for (const EstimatorDescriptor& d : registry::estimatorDescriptors()) {
-    if (!d.needs_truth) continue;
-    EXPECT_EQ(thrownMessage([&] { registry::parseEstimatorList(d.name, false); }),
-              d.name + " needs a recording with TRUTH lines");
-  }
+  EXPECT_EQ(thrownMessage([] { registry::parseEstimatorList("ideal-ekf", false); }),
+            "ideal-ekf needs a recording with TRUTH lines");
+  EXPECT_EQ(thrownMessage([] { registry::parseEstimatorList("all,ideal-ekf", false); }),
+            "ideal-ekf needs a recording with TRUTH lines");
+  for (const std::string& name : without_truth)
+    EXPECT_EQ(registry::parseEstimatorList(name, false), std::vector<std::string>{name});
 }
 
 TEST(EstimatorRegistry, ListsSplitOnCommasAndSpacesButRefuseEmptyItems) {

@@ -11,6 +11,7 @@
 #include <limits>
 #include <random>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "ocslam/batch/map_problem.h"
@@ -233,11 +234,33 @@ TEST(MapProblem, UnusableFilterGuessFallsBackOrFails) {
 }
 
 TEST(MapProblem, SolverNames) {
+  // The CLI spellings, written out from docs/map.md (--solver sparse-normal-cholesky|sparse-schur),
+  // each way: a name round trip alone would pass with any pair of spellings.
   EXPECT_EQ(batch::linearSolverFromName("sparse-schur"), batch::LinearSolver::kSparseSchur);
-  EXPECT_EQ(batch::linearSolverFromName(
-                batch::linearSolverName(batch::LinearSolver::kSparseNormalCholesky)),
+  EXPECT_EQ(batch::linearSolverFromName("sparse-normal-cholesky"),
             batch::LinearSolver::kSparseNormalCholesky);
-  EXPECT_FALSE(batch::linearSolverFromName("dense-qr"));
+  EXPECT_STREQ(batch::linearSolverName(batch::LinearSolver::kSparseSchur), "sparse-schur");
+  EXPECT_STREQ(batch::linearSolverName(batch::LinearSolver::kSparseNormalCholesky),
+               "sparse-normal-cholesky");
+  // The default is the normal-equations Cholesky (docs/map.md); the summary names the solver
+  // used, and both reach the same (here exact) solution.
+  EXPECT_EQ(batch::MapOptions{}.solver, batch::LinearSolver::kSparseNormalCholesky);
+  const core::Recording rec = noiseFreeRecording({Motion::kUnicycle, false, "names"}, 10);
+  for (const auto& [solver, name] :
+       {std::pair{batch::LinearSolver::kSparseNormalCholesky, "sparse-normal-cholesky"},
+        std::pair{batch::LinearSolver::kSparseSchur, "sparse-schur"}}) {
+    batch::MapOptions o;
+    o.solver = solver;
+    const batch::MapResult r = batch::solveMap(rec, batch::deadReckoningGuess(rec), o);
+    EXPECT_EQ(r.summary.solver, name);
+    ASSERT_EQ(r.poses.size(), rec.truth.size()) << name;
+    for (std::size_t k = 0; k < r.poses.size(); ++k)
+      EXPECT_LT((r.poses[k].x.head<2>() - rec.truth[k].head<2>()).norm(), 1e-6) << name << k;
+  }
+  // Only the exact spellings.
+  for (const char* bad : {"dense-qr", "", "Sparse-Schur", "sparse_schur", "sparse-schur ",
+                          "sparse-normal", "cholesky"})
+    EXPECT_FALSE(batch::linearSolverFromName(bad)) << "'" << bad << "'";
 }
 
 /// With no landmarks and no loop the MAP is dead reckoning, and its marginals are those of

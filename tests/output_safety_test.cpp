@@ -3,6 +3,7 @@
 // commits a batch of outputs together; inputs that are not regular files are refused with the
 // path named, and JSON inputs are bounded and named in every error.
 
+#include <fcntl.h>
 #include <gtest/gtest.h>
 #include <sys/socket.h>
 #include <sys/stat.h>
@@ -108,18 +109,25 @@ TEST(AtomicOutput, FifoWithoutReaderIsRefusedAndWithReaderIsWrittenInPlace) {
   const std::string e = errorOf([&] { io::writeFileAtomically(fifo.string(), "x"); });
   EXPECT_NE(e.find("a FIFO nobody reads"), std::string::npos) << e;
 
+  // The reader thread's open() blocks until a writer comes, so the only sign that it has begun is
+  // that a writer's open stops failing with "a FIFO nobody reads": retry on exactly that error
+  // until it goes, with a deadline a slow machine cannot reach.
   auto reader = std::async(std::launch::async, [&] { return readAll(fifo); });
-  std::this_thread::sleep_for(std::chrono::milliseconds(50));  // let the reader open it
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+  std::string last_error;
   bool written = false;
-  for (int attempt = 0; attempt < 100 && !written; ++attempt) {
-    try {
-      io::writeFileAtomically(fifo.string(), "through the pipe");
-      written = true;
-    } catch (const std::exception&) {
-      std::this_thread::sleep_for(std::chrono::milliseconds(20));
-    }
+  while (!written && std::chrono::steady_clock::now() < deadline) {
+    last_error = errorOf([&] { io::writeFileAtomically(fifo.string(), "through the pipe"); });
+    written = last_error.empty();
+    if (!written && last_error.find("a FIFO nobody reads") == std::string::npos) break;
+    if (!written) std::this_thread::sleep_for(std::chrono::milliseconds(2));
   }
-  ASSERT_TRUE(written);
+  if (!written) {
+    // Release the reader (an O_RDWR open of a FIFO never blocks) so that the test ends.
+    const int fd = ::open(fifo.c_str(), O_RDWR);
+    if (fd >= 0) ::close(fd);
+  }
+  ASSERT_TRUE(written) << last_error;
   EXPECT_EQ(reader.get(), "through the pipe");
   struct stat st {};
   ASSERT_EQ(::stat(fifo.c_str(), &st), 0);

@@ -5,13 +5,10 @@
 
 #include <gtest/gtest.h>
 
-#include <algorithm>
 #include <cmath>
 #include <vector>
 
-#include "ocslam/app/montecarlo_command.h"
 #include "ocslam/core/chi_square.h"
-#include "ocslam/core/recording.h"
 
 using namespace ocslam;
 
@@ -107,21 +104,4 @@ TEST(RunStatistics, DivergenceNeedsMostOfTheFinalWindowAboveTheThreshold) {
   edge[195] = rule.threshold() * (1 - 1e-9);
   EXPECT_FALSE(eval::hasDiverged(edge, rule));
   EXPECT_FALSE(eval::hasDiverged({}, rule));
-}
-
-TEST(Scenarios, Table1ClearKeepsEveryLandmarkAtLeast2Point5MetresFromThePath) {
-  const app::Scenario clear = app::makeScenario("table1-clear", 1, 1);
-  const core::Recording rec = clear.simulate(3);
-  ASSERT_EQ(rec.truth_landmarks.size(), 20u);
-  double nearest = 1e9;
-  for (const auto& [id, p] : rec.truth_landmarks)
-    for (const core::Pose2& x : rec.truth) nearest = std::min(nearest, (p - x.head<2>()).norm());
-  EXPECT_GE(nearest, 2.5 - 0.01);  // the annuli are around the circle; the path is its polygon
-  // The default map has landmarks far closer (0.67 m at map seed 1): the variant is a change.
-  const core::Recording def = app::makeScenario("table1", 1, 1).simulate(3);
-  double nearest_default = 1e9;
-  for (const auto& [id, p] : def.truth_landmarks)
-    for (const core::Pose2& x : def.truth)
-      nearest_default = std::min(nearest_default, (p - x.head<2>()).norm());
-  EXPECT_LT(nearest_default, 1.0);
 }

@@ -1,6 +1,6 @@
 // Nothing lost, nothing half-written (docs/reliability.md): an interrupted run (SIGINT, SIGTERM)
 // exits non-zero after saying so and leaves no partial or temporary file, also when the signal
-// arrives while an output is open; and the same inputs and seed give byte-identical outputs.
+// arrives while an output is open or while the plot script runs.
 
 #include <fcntl.h>
 #include <gtest/gtest.h>
@@ -14,16 +14,12 @@
 #include <csignal>
 #include <filesystem>
 #include <functional>
-#include <map>
-#include <nlohmann/json.hpp>
 #include <string>
 #include <thread>
 #include <vector>
 
 #include "ocslam/app/app_main.h"
 #include "ocslam/io/atomic_file.h"
-#include "ocslam/io/corner_log.h"
-#include "ocslam/sim/simulator.h"
 #include "test_support.h"
 
 namespace ocslam {
@@ -32,7 +28,6 @@ namespace {
 namespace fs = std::filesystem;
 using testing::appPath;
 using testing::readFile;
-using testing::run;
 using testing::TempDir;
 
 std::vector<std::string> entries(const std::string& dir) {
@@ -251,6 +246,19 @@ TEST(Interrupt, AnOutputBatchCommitsTogetherAndTheMessageListsWhatIsKept) {
   }
 }
 
+/// True if a thread of `pid` is blocked waiting for a child (wait channel do_wait), or if the
+/// kernel shows no wait channels (all "0"), where nothing better can be known.
+bool waitsForAChild(pid_t pid) {
+  bool shown = false;
+  std::error_code ec;
+  for (const auto& task : fs::directory_iterator("/proc/" + std::to_string(pid) + "/task", ec)) {
+    const std::string wchan = readFile((task.path() / "wchan").string());
+    if (wchan == "do_wait") return true;
+    shown = shown || (!wchan.empty() && wchan != "0");
+  }
+  return !ec && !shown;
+}
+
 // A signal while the plot script runs (after the results are committed): the app stops the
 // script, which removes its unfinished figure, and lists the results it kept. The "python" here
 // is a stand-in that records its pid and sleeps, so the signal is certain to arrive mid-plot.
@@ -268,12 +276,30 @@ TEST(Interrupt, ASignalDuringThePlotsKeepsTheResultsAndStopsTheScript) {
                "--plot", out + "/plots"});
   ::unsetenv("OCSLAM_PYTHON");
   ASSERT_GT(child.pid(), 0);
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(30);
-  while (!fs::exists(pid_file) && std::chrono::steady_clock::now() < deadline)
-    std::this_thread::sleep_for(std::chrono::milliseconds(20));
-  ASSERT_TRUE(fs::exists(pid_file)) << "the plot script never started";
-  std::this_thread::sleep_for(std::chrono::milliseconds(100));  // the pid is written
-  const pid_t script = std::stoi(readFile(pid_file));
+  // The shell creates the file before it writes "$$\n" into it: wait for the whole line.
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+  std::string pid_line;
+  while (std::chrono::steady_clock::now() < deadline) {
+    if (fs::exists(pid_file)) pid_line = readFile(pid_file);
+    if (!pid_line.empty() && pid_line.back() == '\n') break;
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  ASSERT_FALSE(pid_line.empty() || pid_line.back() != '\n')
+      << "the plot script never wrote its pid: '" << pid_line << "'";
+  const pid_t script = std::stoi(pid_line);
+  ASSERT_GT(script, 1);
+  // Mid-plot means the stand-in has become sleep and sleeps (state S, its exec complete) and the
+  // app waits for it (a thread of it blocked in waitpid, kernel wait channel do_wait).
+  bool mid_plot = false;
+  while (!mid_plot && std::chrono::steady_clock::now() < deadline) {
+    const std::string proc = "/proc/" + std::to_string(script);
+    const std::string stat = readFile(proc + "/stat");  // "pid (comm) state ..."
+    const std::size_t paren = stat.rfind(") ");
+    mid_plot = readFile(proc + "/comm") == "sleep\n" && paren != std::string::npos &&
+               stat.compare(paren + 2, 1, "S") == 0 && waitsForAChild(child.pid());
+    if (!mid_plot) std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  ASSERT_TRUE(mid_plot) << "the stand-in never slept under a waiting app";
   ASSERT_EQ(::kill(child.pid(), SIGINT), 0);
   const int st = child.wait(20);
   ASSERT_NE(st, -1);
@@ -288,107 +314,6 @@ TEST(Interrupt, ASignalDuringThePlotsKeepsTheResultsAndStopsTheScript) {
   for (const std::string& e : entries(dir.path()))
     EXPECT_EQ(e.find(".tmp"), std::string::npos) << e;
   EXPECT_TRUE(fs::exists(out + "/r.json"));
-}
-
-// ---- determinism --------------------------------------------------------------------------
-
-/// Removes every "cpu_time_s" (and Monte-Carlo's timing and thread fields) recursively.
-void eraseTimings(nlohmann::json& j) {
-  if (j.is_object()) {
-    for (const char* key : {"cpu_time_s", "cpu_time_per_run_s", "wall_time_s", "threads"})
-      j.erase(key);
-    for (auto& [key, value] : j.items()) eraseTimings(value);
-  } else if (j.is_array()) {
-    for (auto& value : j) eraseTimings(value);
-  }
-}
-
-/// The text without the lines that hold a "cpu_time_s" field (JSON written with one key a line).
-std::string withoutCpuTimeLines(const std::string& text) {
-  std::string out;
-  std::size_t b = 0;
-  while (b < text.size()) {
-    std::size_t e = text.find('\n', b);
-    e = e == std::string::npos ? text.size() : e + 1;
-    const std::string line = text.substr(b, e - b);
-    if (line.find("\"cpu_time_s\"") == std::string::npos) out += line;
-    b = e;
-  }
-  return out;
-}
-
-/// The files of `dir` and their bytes.
-std::map<std::string, std::string> contents(const std::string& dir) {
-  std::map<std::string, std::string> files;
-  for (const auto& e : fs::directory_iterator(dir))
-    files[e.path().filename().string()] = readFile(e.path().string());
-  return files;
-}
-
-TEST(Determinism, ReplayGivesByteIdenticalJsonAndCsvAcrossRuns) {
-  TempDir dir;
-  sim::CircleScenario sc;
-  sc.loops = 1;
-  const std::string in = dir / "circle.clog";
-  io::writeCornerLog(sim::simulate(sc, 11), in);
-  for (const char* name : {"a", "b"}) {
-    const auto r = run(appPath("ocslam-replay") + " -q --input " + in + " --filters all --json " +
-                       (dir / (std::string(name) + ".json")) + " --out-dir " +
-                       (dir / (std::string(name) + "-csv")));
-    ASSERT_EQ(r.status, 0) << r.output;
-  }
-  const std::string a = readFile(dir / "a.json"), b = readFile(dir / "b.json");
-  ASSERT_EQ(nlohmann::json::parse(a)["filters"].size(), 7u);
-  // Byte for byte, except the lines with a CPU time.
-  EXPECT_EQ(withoutCpuTimeLines(a), withoutCpuTimeLines(b));
-  EXPECT_NE(withoutCpuTimeLines(a).find("robot_pose_nees"), std::string::npos);
-  const auto ca = contents(dir / "a-csv"), cb = contents(dir / "b-csv");
-  EXPECT_EQ(ca.size(), 15u);  // 7 trajectories, 7 final maps, the reference map
-  EXPECT_TRUE(ca == cb) << "the per-step CSVs differ between two identical runs";
-}
-
-TEST(Determinism, ReplayOfARealDatasetExcerptIsRepeatable) {
-  const std::string graph = testing::datasetsDir() + "/victoria_park_isam/victoria_park.txt";
-  if (!fs::exists(graph)) GTEST_SKIP() << graph << " is absent";
-  TempDir dir;
-  for (const char* name : {"a", "b"}) {
-    const auto r = run(appPath("ocslam-replay") + " -q --input " + graph +
-                       " --max-poses 400 --filters std-ekf,oc-ukf --json " +
-                       (dir / (std::string(name) + ".json")) + " --out-dir " +
-                       (dir / (std::string(name) + "-csv")));
-    ASSERT_EQ(r.status, 0) << r.output;
-  }
-  EXPECT_EQ(withoutCpuTimeLines(readFile(dir / "a.json")),
-            withoutCpuTimeLines(readFile(dir / "b.json")));
-  EXPECT_TRUE(contents(dir / "a-csv") == contents(dir / "b-csv"));
-}
-
-TEST(Determinism, MonteCarloCurvesAreByteIdenticalForAnySeedRepeatAndThreadCount) {
-  TempDir dir;
-  std::map<std::string, std::string> first;
-  std::string first_json;
-  int k = 0;
-  for (const char* threads : {"1", "2", "8", "2"}) {
-    SCOPED_TRACE(threads);
-    const std::string tag = "run" + std::to_string(k++);
-    const std::string csv = dir / (tag + "-csv"), json = dir / (tag + ".json");
-    const auto r = run(appPath("ocslam-montecarlo") +
-                       " -q --scenario table1 --loops 1 --runs 4 --seed 9 "
-                       "--filters std-ekf,oc-ukf --threads " +
-                       threads + " --json " + json + " --out-dir " + csv);
-    ASSERT_EQ(r.status, 0) << r.output;
-    auto j = nlohmann::json::parse(readFile(json));
-    eraseTimings(j);
-    const auto files = contents(csv);
-    if (first.empty()) {
-      first = files;
-      first_json = j.dump();
-      EXPECT_EQ(first.size(), 4u);  // curves and per-run records of each estimator
-    } else {
-      EXPECT_TRUE(files == first) << "curves differ";
-      EXPECT_EQ(j.dump(), first_json);
-    }
-  }
 }
 
 }  // namespace

@@ -39,9 +39,10 @@ datasets=${OCSLAM_DATASETS:-$root/../shared/datasets}
 id=${format//-/_}
 
 if [[ -z "${FUZZ_NO_BUILD:-}" || ! -x "$build/fuzz/fuzz_$id" ]]; then
+  mkdir -p "$build"
   cmake -S "$root" -B "$build" -DCMAKE_CXX_COMPILER="$cxx" -DCMAKE_BUILD_TYPE=RelWithDebInfo \
-    -DOCSLAM_BUILD_FUZZERS=ON -DBUILD_TESTING=OFF >"$build.configure.log" 2>&1 ||
-    { cat "$build.configure.log" >&2; exit 1; }
+    -DOCSLAM_BUILD_FUZZERS=ON -DBUILD_TESTING=OFF >"$build/configure.log" 2>&1 ||
+    { cat "$build/configure.log" >&2; exit 1; }
   cmake --build "$build" --target "fuzz_$id" -j2
 fi
 

@@ -11,5 +11,5 @@ $SUDO apt-get install -y -qq --no-install-recommends \
   libboost-program-options-dev libspdlog-dev nlohmann-json3-dev \
   libgtest-dev libgmock-dev libbenchmark-dev \
   python3 python3-matplotlib python3-pytest python3-scipy \
-  clang-14 libclang-rt-14-dev >/dev/null
+  clang-14 libclang-rt-14-dev clang-format clang-tidy >/dev/null
 echo "ocslam dependencies installed"

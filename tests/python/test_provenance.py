@@ -35,7 +35,7 @@ def test_each_committed_report_was_made_from_heads_lib_apps_and_tools(kind):
         pytest.skip("not a git checkout")
     src = report_json(kind)["source"]
     assert src is not None, "the report was made outside git"
-    assert not src["local_changes"], "made with local changes in lib/, apps/ or tools/"
+    assert not src["local_changes"], "made with local changes in lib/, apps/, bench/ or tools/"
     for folder in SOURCE_FOLDERS:
         assert src["trees"][folder] == git("rev-parse", "HEAD:" + folder), (
             "%s/ changed since %s was made at %s: regenerate it (docs/report.md)"

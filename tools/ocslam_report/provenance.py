@@ -14,7 +14,8 @@ from .studies import SEED, SEED_BLOCKS
 
 # The folders whose content decides a report's figures: a committed report must have been made
 # from the same trees as HEAD's (tests/python/test_provenance.py).
-SOURCE_FOLDERS = ("lib", "apps", "tools")
+SOURCE_FOLDERS = ("lib", "apps", "bench", "tools")  # bench/: ocslam-perf, the cost study
+LOCAL_CHANGES = " (with local changes in %s)" % ", ".join(f + "/" for f in SOURCE_FOLDERS)
 
 
 def sha256(path):
@@ -96,7 +97,7 @@ def provenance(rep, wall_s):
           "| | |", "|---|---|",
           "| ocslam | %s, commit %s%s |" % (cmd_out([rep.runner.app("ocslam-replay"),
                                                      "--version"]),
-                                            commit[:12], " (with local changes in lib/, apps/ or tools/)" if dirty else ""),
+                                            commit[:12], LOCAL_CHANGES if dirty else ""),
           "| command | `tools/ocslam-report%s --threads %d` |" % (" --quick" if a.quick else "",
                                                                 a.threads),
           "| date | %s |" % time.strftime("%Y-%m-%d %H:%M UTC", time.gmtime()),

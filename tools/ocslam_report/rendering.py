@@ -421,10 +421,11 @@ def interval(lo, hi, digits=2):
 
 def comparison_row(cid, c):
     if c.get("kind") == "ratio":
-        return "| %s | %s / %s | CPU ratio | %d | - | median %s %s, range %s-%s | - | - | ≤ %s | %s |" % (
+        row = "| %s | %s / %s | CPU ratio | %d | - | median %s [%s, %s], range %s-%s | - | - "
+        return (row + "| within 1/%s-%s | %s |") % (
             cid, LABEL.get(c["a"], c["a"]), LABEL.get(c["b"], c["b"]), c["n"],
-            ratio(c["median"]), "[%s, %s]" % (ratio(c["ci_low"]), ratio(c["ci_high"])),
-            ratio(c["min"]), ratio(c["max"]), ratio(c["threshold"]), c["side"])
+            ratio(c["median"]), ratio(c["ci_low"]), ratio(c["ci_high"]), ratio(c["min"]),
+            ratio(c["max"]), ratio(c["threshold"]), ratio(c["threshold"]), c["side"])
     fails = " (failed %d / %d)" % (c["failed_a"], c["failed_b"]) if (
         c["failed_a"] or c["failed_b"]) else ""
     margin = " (margin ±%s)" % fmt(c["margin"], 3) if c.get("margin") else ""

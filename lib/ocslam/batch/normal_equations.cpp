@@ -223,6 +223,4 @@ long long NormalEquations::factorNonZeros() const {
   return cm_->L == nullptr ? 0 : static_cast<long long>(cm_->cc.lnz);
 }
 
-double NormalEquations::factorFlops() const { return cm_->cc.fl; }
-
 }  // namespace ocslam::batch

@@ -55,8 +55,6 @@ class NormalEquations {
 
   int columns() const { return n_; }
   long long factorNonZeros() const;
-  /// Floating-point operations of the last numeric factorisation (CHOLMOD's count).
-  double factorFlops() const;
 
  private:
   struct Cholmod;  // CHOLMOD's common, matrix and factor (normal_equations.cpp)
