@@ -69,7 +69,7 @@ void BM_EigenRankUpdateMirror(benchmark::State& state) {
 }
 
 void BM_ThreadCpuClock(benchmark::State& state) {
-  for (auto _ : state) benchmark::DoNotOptimize(perf::cpuSeconds());
+  for (auto _ : state) benchmark::DoNotOptimize(core::threadCpuSeconds());
 }
 
 void BM_VictoriaParkLoop(benchmark::State& state, const std::string& name) {

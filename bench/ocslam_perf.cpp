@@ -74,7 +74,7 @@ double clockReadCost() {
     const int n = 20000;
     const double t0 = perf::wallSeconds();
     double sink = 0;
-    for (int i = 0; i < n; ++i) sink += perf::cpuSeconds();
+    for (int i = 0; i < n; ++i) sink += core::threadCpuSeconds();
     v.push_back((perf::wallSeconds() - t0) / n + 0.0 * sink);
   }
   return perf::median(v);
@@ -275,9 +275,9 @@ std::vector<ScalingPoint> runScaling(const Options& opt) {
         }
       }
       bound.once(pt.n);
-      const double t0 = perf::cpuSeconds();
+      const double t0 = core::threadCpuSeconds();
       bound.once(pt.n);
-      const double probe = perf::cpuSeconds() - t0;
+      const double probe = core::threadCpuSeconds() - t0;
       const int count = batchCount(probe, opt.batch_s, 4, 100000);
       bnd.push_back(bound.run(std::vector<int>(count, pt.n)) / count);
     }
@@ -297,9 +297,9 @@ std::vector<ScalingPoint> runScaling(const Options& opt) {
         full_stopped = true;
       } else {
         const double w0 = perf::wallSeconds();
-        const double c0 = perf::cpuSeconds();
+        const double c0 = core::threadCpuSeconds();
         auto est = perf::preparedEstimator("full-ukf", rec);
-        pt.full_setup_s = perf::cpuSeconds() - c0;
+        pt.full_setup_s = core::threadCpuSeconds() - c0;
         const double probe_p = perf::timePropagations(*est, rec, 1);
         pt.prop_s["full-ukf"] = std::min(
             probe_p, perf::timePropagations(*est, rec, batchCount(probe_p, opt.batch_s, 1, 1000)));

@@ -41,12 +41,6 @@ int alignedOffset(const double* p) {
 
 }  // namespace
 
-double cpuSeconds() {
-  timespec ts{};
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
-  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
-}
-
 double wallSeconds() {
   timespec ts{};
   clock_gettime(CLOCK_MONOTONIC, &ts);
@@ -76,7 +70,7 @@ LoopRun runLoop(const core::Recording& recording, estimators::Estimator& estimat
   if (record_update_dims) run.update_dims.reserve(recording.measurementCount());
   std::vector<int> next_ids;
   next_ids.reserve(64);
-  const double t0 = cpuSeconds();
+  const double t0 = core::threadCpuSeconds();
   estimator.reset(recording);
   for (std::size_t k = 0; k < recording.steps.size(); ++k) {
     const core::Step& step = recording.steps[k];
@@ -98,7 +92,7 @@ LoopRun runLoop(const core::Recording& recording, estimators::Estimator& estimat
       }
     }
   }
-  run.cpu_s = cpuSeconds() - t0;
+  run.cpu_s = core::threadCpuSeconds() - t0;
   return run;
 }
 
@@ -112,9 +106,9 @@ DowndateBound::DowndateBound(int capacity) {
 }
 
 double DowndateBound::run(const std::vector<int>& dims) {
-  const double t0 = cpuSeconds();
+  const double t0 = core::threadCpuSeconds();
   for (int n : dims) estimators::symmetricDowndate(p(), P_.outerStride(), n, w(), W_.rows(), 2);
-  return cpuSeconds() - t0;
+  return core::threadCpuSeconds() - t0;
 }
 
 void DowndateBound::once(int n) {
@@ -122,22 +116,22 @@ void DowndateBound::once(int n) {
 }
 
 double DowndateBound::runEigenLowerOnly(const std::vector<int>& dims) {
-  const double t0 = cpuSeconds();
+  const double t0 = core::threadCpuSeconds();
   for (int n : dims)
     P_.block(p_off_, 0, n, n)
         .selfadjointView<Eigen::Lower>()
         .rankUpdate(W_.block(w_off_, 0, n, 2), -1.0);
-  return cpuSeconds() - t0;
+  return core::threadCpuSeconds() - t0;
 }
 
 double DowndateBound::runEigenWithMirror(const std::vector<int>& dims) {
-  const double t0 = cpuSeconds();
+  const double t0 = core::threadCpuSeconds();
   for (int n : dims) {
     auto C = P_.block(p_off_, 0, n, n);
     C.selfadjointView<Eigen::Lower>().rankUpdate(W_.block(w_off_, 0, n, 2), -1.0);
     for (int j = 1; j < n; ++j) C.block(0, j, j, 1) = C.block(j, 0, 1, j).transpose();
   }
-  return cpuSeconds() - t0;
+  return core::threadCpuSeconds() - t0;
 }
 
 core::Recording scalingRecording(int landmarks) {
@@ -167,21 +161,21 @@ double timePropagations(estimators::Estimator& estimator, const core::Recording&
                         int count) {
   const std::vector<int> ids = firstStepIds(recording);
   const std::size_t steps = recording.steps.size() - 1;
-  const double t0 = cpuSeconds();
+  const double t0 = core::threadCpuSeconds();
   for (int c = 0; c < count; ++c) {
     const core::Step& prev = recording.steps[c % steps];
     const core::Step& next = recording.steps[c % steps + 1];
     estimator.setUpcomingLandmarkIds(ids);
     estimator.propagate(prev.control, prev.Q, next.t - prev.t);
   }
-  return (cpuSeconds() - t0) / count;
+  return (core::threadCpuSeconds() - t0) / count;
 }
 
 double timeUpdates(estimators::Estimator& estimator, const core::Recording& recording, int count) {
   const std::vector<core::Observation>& obs = recording.steps.at(0).observations;
-  const double t0 = cpuSeconds();
+  const double t0 = core::threadCpuSeconds();
   for (int c = 0; c < count; ++c) estimator.observe(obs[c % obs.size()]);
-  return (cpuSeconds() - t0) / count;
+  return (core::threadCpuSeconds() - t0) / count;
 }
 
 double peakRssMiB() {

@@ -12,13 +12,13 @@
 #include <string>
 #include <vector>
 
+#include "ocslam/core/cpu_clock.h"
 #include "ocslam/core/recording.h"
 #include "ocslam/estimators/estimator.h"
 
 namespace ocslam::perf {
 
-/// Thread CPU time in seconds.
-double cpuSeconds();
+// Thread CPU time: core::threadCpuSeconds() (core/cpu_clock.h), the library's one clock.
 /// Monotonic wall time in seconds.
 double wallSeconds();
 

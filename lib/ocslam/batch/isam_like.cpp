@@ -1,7 +1,6 @@
 #include "ocslam/batch/isam_like.h"
 
 #include <ceres/ceres.h>
-#include <time.h>
 
 #include <algorithm>
 #include <cmath>
@@ -14,22 +13,13 @@
 #include "ocslam/batch/isam_graph.h"
 #include "ocslam/batch/isam_marginal_update.h"
 #include "ocslam/core/angles.h"
+#include "ocslam/core/cpu_clock.h"
 
 namespace ocslam::batch {
 
 using estimators::EstimatorOptions;
 using estimators::ObservationOutcome;
 using estimators::SlamState;
-
-namespace {
-
-double threadCpu() {
-  timespec ts{};
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
-  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
-}
-
-}  // namespace
 
 IsamLike::IsamLike(EstimatorOptions options, IsamLikeOptions isam)
     : Estimator(options), isam_(isam) {
@@ -236,7 +226,7 @@ void IsamLike::batchStep() {
     ++isam_counters_.skipped_solves;
     return;
   }
-  const double t0 = threadCpu();
+  const double t0 = core::threadCpuSeconds();
   // 2. Every variable at the current solution of R (the head's too).
   g.R.solveAll(&g.delta);
   g.applyDeltaAll();
@@ -251,7 +241,7 @@ void IsamLike::batchStep() {
   if (outcome != IsamSolveOutcome::kConverged) ++isam_counters_.unconverged_solves;
   ++isam_counters_.batch_steps;
   isam_counters_.batch_steps_at.push_back(step_);
-  const double t1 = threadCpu();
+  const double t1 = core::threadCpuSeconds();
   isam_counters_.batch_cpu_s += t1 - t0;
   if (stopped_) return;
   // 4. The state: the newest pose and the landmarks at the solution.
@@ -263,7 +253,7 @@ void IsamLike::batchStep() {
         Eigen::Map<const Eigen::Vector2d>(g.value(g.landmark_var[s]));
   // 5. Their joint marginal, recovered from R's tail.
   recoverCovariance();
-  isam_counters_.covariance_cpu_s += threadCpu() - t1;
+  isam_counters_.covariance_cpu_s += core::threadCpuSeconds() - t1;
   isam_counters_.max_nonzeros = std::max(isam_counters_.max_nonzeros, g.R.nonZeros());
 }
 

@@ -1,7 +1,6 @@
 #include "ocslam/replay/replay_engine.h"
 
-#include <time.h>
-
+#include "ocslam/core/cpu_clock.h"
 #include "ocslam/estimators/covariance_propagation.h"
 
 namespace ocslam::replay {
@@ -23,12 +22,6 @@ association::RobotPrediction predictRobot(const estimators::SlamState& s,
 
 }  // namespace
 
-double threadCpuSeconds() {
-  timespec ts{};
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
-  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
-}
-
 ReplayResult replay(const core::Recording& recording, estimators::Estimator& estimator,
                     const StepCallback& on_step) {
   ReplayOptions options;
@@ -49,10 +42,10 @@ ReplayResult replay(const core::Recording& recording, estimators::Estimator& est
   const bool predict_next_ids = associator && options.predict_next_ids && looks_ahead;
   double cpu = 0.0, association_cpu = 0.0;
 
-  double t0 = threadCpuSeconds();
+  double t0 = core::threadCpuSeconds();
   estimator.reset(recording);
   if (associator) associator->reset();
-  cpu += threadCpuSeconds() - t0;
+  cpu += core::threadCpuSeconds() - t0;
   if (associator) {
     result.associated = true;
     result.associated_ids.reserve(recording.measurementCount());
@@ -63,7 +56,7 @@ ReplayResult replay(const core::Recording& recording, estimators::Estimator& est
     // With an associator the frame's ids are assigned here; without, the recording's are used.
     if (associator) frame = step.observations;  // reuses the buffer's capacity
     const std::vector<core::Observation>& observations = associator ? frame : step.observations;
-    t0 = threadCpuSeconds();
+    t0 = core::threadCpuSeconds();
     if (k > 0) {
       const core::Step& prev = recording.steps[k - 1];
       const double dt = step.t - prev.t;
@@ -72,11 +65,11 @@ ReplayResult replay(const core::Recording& recording, estimators::Estimator& est
         if (!associator) {
           for (const core::Observation& obs : observations) next_ids.push_back(obs.landmark_id);
         } else if (predict_next_ids && !frame.empty()) {
-          const double ta = threadCpuSeconds();
+          const double ta = core::threadCpuSeconds();
           associator->predictIds(estimator.state(), *recording.measurement,
                                  predictRobot(estimator.state(), *recording.motion, prev, dt),
                                  frame, &next_ids);
-          association_cpu += threadCpuSeconds() - ta;
+          association_cpu += core::threadCpuSeconds() - ta;
         }
         estimator.setUpcomingLandmarkIds(next_ids);
       }
@@ -85,9 +78,9 @@ ReplayResult replay(const core::Recording& recording, estimators::Estimator& est
     if (!associator) {
       for (const core::Observation& obs : observations) estimator.observe(obs);
     } else {
-      const double ta = threadCpuSeconds();
+      const double ta = core::threadCpuSeconds();
       associator->associate(estimator.state(), *recording.measurement, frame);
-      association_cpu += threadCpuSeconds() - ta;
+      association_cpu += core::threadCpuSeconds() - ta;
       // Updates of mapped landmarks first, then the initialisations (at the updated pose).
       const estimators::SlamState& s = estimator.state();
       for (const core::Observation& obs : frame)
@@ -95,7 +88,7 @@ ReplayResult replay(const core::Recording& recording, estimators::Estimator& est
       for (const core::Observation& obs : frame)
         if (obs.landmark_id >= 0 && s.slotOf(obs.landmark_id) < 0) estimator.observe(obs);
     }
-    cpu += threadCpuSeconds() - t0;
+    cpu += core::threadCpuSeconds() - t0;
     if (associator)
       for (const core::Observation& obs : frame) result.associated_ids.push_back(obs.landmark_id);
 

@@ -75,7 +75,4 @@ ReplayResult replay(const core::Recording& recording, estimators::Estimator& est
 ReplayResult replay(const core::Recording& recording, estimators::Estimator& estimator,
                     const ReplayOptions& options);
 
-/// Thread CPU time in seconds (CLOCK_THREAD_CPUTIME_ID).
-double threadCpuSeconds();
-
 }  // namespace ocslam::replay
