@@ -507,8 +507,14 @@ NOTES = {
     "C6": "at the paper's stated noise the heading random walk dominates every filter's error "
           "(docs/simulation.md, \"The information bound\"); the low-noise variant's verdict is "
           "given beside it.",
-    "C7": "see C6.",
-    "C8": "see C6.",
+    "C3": "the OC-UKF and the OC-EKF share their observability constraint (docs/oc-ekf.md), so "
+          "they differ only in the linearisation of each step: their per-run RMSEs differ by far "
+          "less than the runs differ from each other, and the comparison rows show on which "
+          "metric the data decide.",
+    "C7": "as C3, and at the paper's stated noise the heading random walk dominates every "
+          "filter's error (docs/simulation.md, \"The information bound\"); the low-noise "
+          "variant's verdict is given beside it.",
+    "C8": "see C7.",
     "C9": "the simulated indoor scenario has little sensor noise (docs/simulation.md, "
           "\"IndoorScenario\"): linearisation errors are small and the filters' errors are close "
           "to each other; the real-data test of the claim is C10.",
