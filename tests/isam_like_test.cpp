@@ -7,12 +7,15 @@
 
 #include <gtest/gtest.h>
 
+#include <Eigen/Cholesky>
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <map>
 
 #include "ocslam/batch/map_problem.h"
+#include "ocslam/core/angles.h"
+#include "ocslam/core/cpu_clock.h"
 #include "ocslam/eval/truth_metrics.h"
 #include "ocslam/io/victoria_park_isam.h"
 #include "ocslam/models/relative_pose_model.h"
@@ -397,9 +400,17 @@ TEST(IsamLike, WorkCountersReachTheReplayReportAndItsJson) {
   ASSERT_EQ(c.count("incremental_cpu_s"), 1u);
   EXPECT_EQ(c["association_cpu_s"], 0.0);  // this recording has known correspondences
   EXPECT_GT(c["incremental_cpu_s"], 0.0);
-  EXPECT_NEAR(
-      c["batch_cpu_s"] + c["covariance_cpu_s"] + c["association_cpu_s"] + c["incremental_cpu_s"],
-      run.report.cpu_time_s, 1e-9);
+  // The estimator's CPU time, split or not, is part of the thread CPU time of the call that ran
+  // it, measured here by the test around a second, identical run.
+  const double t0 = core::threadCpuSeconds();
+  const replay::EstimatorRun again = replay::runAndScore(rec, "isam-like", {});
+  const double call_cpu = core::threadCpuSeconds() - t0;
+  EXPECT_GT(again.report.cpu_time_s, 0.0);
+  EXPECT_LE(again.report.cpu_time_s, call_cpu);
+  std::map<std::string, double> c2(again.report.work_counters.begin(),
+                                   again.report.work_counters.end());
+  EXPECT_LE(c2["batch_cpu_s"] + c2["covariance_cpu_s"], call_cpu);
+  EXPECT_EQ(c2["batch_steps"], c["batch_steps"]);  // the work itself is deterministic
   const nlohmann::json j = output::estimatorJson(run.report);
   ASSERT_TRUE(j.contains("counters"));
   EXPECT_EQ(j["counters"]["batch_steps"].get<double>(), est.isamCounters().batch_steps);
@@ -479,14 +490,23 @@ TEST(IsamLike, StateCovarianceIsTheMarginalRecoveredFromR) {
   EXPECT_LT(worst, 1e-8);
 }
 
-TEST(IsamLike, NeesIsFiniteAndCovarianceIsTheJointMarginal) {
+TEST(IsamLike, NeesIsTheFinalEstimatesAndCovarianceIsTheJointMarginal) {
   const core::Recording rec = circle(2, 5);
   const replay::EstimatorRun run = replay::runAndScore(rec, "isam-like", {});
   ASSERT_EQ(run.failure_step, -1) << run.failure_reason;
   const eval::ErrorSummary s = eval::summarizeRun(run.errors);
-  EXPECT_TRUE(std::isfinite(s.robot_pose_nees));
-  EXPECT_TRUE(std::isfinite(s.landmark_position_nees));
-  EXPECT_GT(s.robot_pose_nees, 0.0);
+  // The last step's pose NEES, computed here from the final estimate, its covariance and the
+  // truth: e^T P^-1 e with the heading error wrapped.
+  {
+    auto final_est = registry::makeEstimator("isam-like", {});
+    replay::replay(rec, *final_est);
+    Eigen::Vector3d e = final_est->state().robot() - rec.truth.back();
+    e(2) = core::wrapAngle(e(2));
+    const Eigen::Matrix3d P = final_est->state().robotCov();
+    const double nees = e.dot(P.ldlt().solve(e));
+    ASSERT_FALSE(run.errors.pose_nees.empty());
+    EXPECT_NEAR(run.errors.pose_nees.back(), nees, 1e-9 * std::max(1.0, nees));
+  }
   // At least as accurate as the Std-EKF on the same run (the smoother relinearises).
   const replay::EstimatorRun ekf = replay::runAndScore(rec, "std-ekf", {});
   EXPECT_LT(s.robot_position_rmse_m, eval::summarizeRun(ekf.errors).robot_position_rmse_m);

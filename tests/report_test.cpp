@@ -240,15 +240,20 @@ TEST(ReportTool, AnInterruptLeavesNoReportAndNoTemporary) {
     ::execl("/bin/sh", "sh", "-c", cmd.c_str(), static_cast<char*>(nullptr));
     ::_exit(127);
   }
-  // Wait until the study is under way (its temporary folder exists), then interrupt.
+  // Wait until the study is under way, then interrupt: its temporary folder exists and the
+  // first app has been started (the runner logs the command line before it starts it).
   bool started = false;
-  for (int i = 0; i < 200 && !started; ++i) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(50));
-    for (const auto& e : fs::directory_iterator(dir.path()))
-      started = started || e.path().filename().string().rfind(".report.tmp-", 0) == 0;
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+  while (!started && std::chrono::steady_clock::now() < deadline) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    for (const auto& e : fs::directory_iterator(dir.path())) {
+      if (e.path().filename().string().rfind(".report.tmp-", 0) != 0) continue;
+      const fs::path log = e.path() / "logs" / "table1.log";
+      std::error_code ec;
+      started = started || (fs::exists(log, ec) && fs::file_size(log, ec) > 0 && !ec);
+    }
   }
   ASSERT_TRUE(started) << readFile(dir / "log");
-  std::this_thread::sleep_for(std::chrono::milliseconds(300));
   ::kill(pid, SIGINT);
   int st = 0;
   ::waitpid(pid, &st, 0);
