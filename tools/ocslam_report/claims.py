@@ -94,36 +94,48 @@ def consistency_value(reference=None):
     return value
 
 
+def gain_value(rec, _i, _block):
+    """|ln(NEES/3)| - ln RMSE: for A against B, m(B) - m(A) is A's consistency gain minus its
+    accuracy gain, both in natural-log units (C4)."""
+    dist, rmse = nees_distance(rec.get(POSE_NEES)), rec.get(POSITION_RMSE)
+    return None if dist is None or not rmse or rmse <= 0 else dist - math.log(rmse)
+
+
 METRIC_NAMES = {"rmse": "position RMSE (m)", "consistency": "|ln(NEES/3)|",
-                "to_ideal": "|ln(NEES/NEES of Ideal-EKF)|"}
+                "to_ideal": "|ln(NEES/NEES of Ideal-EKF)|",
+                "gain": "consistency gain - accuracy gain (log)"}
+
+
+def with_differences(d, failed_a, failed_b, a, b, metric):
+    """The record for differences d (positive: a better), keeping them ("d") for decide()."""
+    c = stats.compare_differences(d, failed_a, failed_b, name_a=a, name_b=b, metric=metric)
+    c["d"] = d
+    return c
 
 
 def paired(blocks, a, b, kind):
     """The paired comparison of a against b over `blocks` for a kind of metric; positive
-    differences mean a did better. The record keeps the differences ("d") for decide()."""
+    differences mean a did better."""
     value = {"rmse": metric_value(POSITION_RMSE), "consistency": consistency_value(),
-             "to_ideal": consistency_value("ideal-ekf")}[kind]
+             "to_ideal": consistency_value("ideal-ekf"), "gain": gain_value}[kind]
     va, fa = per_run(blocks, a, value)
     vb, fb = per_run(blocks, b, value)
-    c = stats.compare(va, vb, fa, fb, name_a=a, name_b=b, metric=METRIC_NAMES[kind])
-    c["d"] = stats.differences(va, vb, fa, fb)
-    return c
+    return with_differences(stats.differences(va, vb, fa, fb), sum(fa), sum(fb), a, b,
+                            METRIC_NAMES[kind])
 
 
 # ---------------------------------------------------------------------------------------------
 # From comparisons to a verdict.
 
 def decide(comparisons, alpha=ALPHA):
-    """Holm over the claim's comparisons: each comparison's interval at its Holm level. Adds
-    `level`, `interval` and `side` to every comparison; returns the claim's verdict."""
+    """Holm over the claim's comparisons: each paired comparison's interval at its Holm level
+    (from its differences "d", which it drops). Adds `level`, `holm_low`, `holm_high` and
+    `side` to every comparison; returns the claim's verdict."""
     tested = [c for c in comparisons if c.get("kind", "paired") == "paired"]
     levels = stats.holm_levels([c["wilcoxon_p"] for c in tested], alpha)
     for c, level in zip(tested, levels):
         c["level"] = level
-        if c.get("d") is not None:
-            _, lo, hi = stats.hodges_lehmann(c.pop("d"), 1.0 - level)
-        else:
-            lo, hi = c["ci_low"], c["ci_high"]
+        _, lo, hi = stats.hodges_lehmann(c.pop("d"), 1.0 - level)
         c["holm_low"], c["holm_high"] = lo, hi
         margin = c.get("margin")
         if margin is None:  # superiority: the claimed side is d > 0
@@ -221,22 +233,7 @@ def rule_both_superior(names, other, kinds):
 def rule_gain_nees_over_rmse(blocks):
     """C4: per run, the OC-UKF's consistency gain over the OC-EKF, |ln(N_E/3)| - |ln(N_U/3)|,
     exceeds its accuracy gain ln(R_E / R_U) (both natural-log units)."""
-    d, fu, fe = [], 0, 0
-    for block in blocks:
-        for u, e in zip(runs_of(block, "oc-ukf"), runs_of(block, "oc-ekf")):
-            if u.get(FAILED) or e.get(FAILED):
-                fu += bool(u.get(FAILED))
-                fe += bool(e.get(FAILED))
-                d.append(-math.inf if u.get(FAILED) and not e.get(FAILED) else
-                         math.inf if e.get(FAILED) and not u.get(FAILED) else 0.0)
-                continue
-            cons = nees_distance(e.get(POSE_NEES)) - nees_distance(u.get(POSE_NEES))
-            acc = math.log(e[POSITION_RMSE] / u[POSITION_RMSE])
-            d.append(cons - acc)
-    c = stats.compare_differences(d, fu, fe, name_a="oc-ukf", name_b="oc-ekf",
-                                  metric="consistency gain - accuracy gain (log)")
-    c["d"] = d
-    return [c]
+    return [paired(blocks, "oc-ukf", "oc-ekf", "gain")]
 
 
 def rule_equivalent(a, b):
@@ -257,8 +254,8 @@ def rule_equivalent(a, b):
                         d.append(math.log(x[key] / y[key]))
                     else:
                         d.append(nees_distance(x.get(POSE_NEES)) - nees_distance(y.get(POSE_NEES)))
-            c = stats.compare_differences(d, fa, fb, name_a=b, name_b=a, metric=kind)
-            c["d"], c["margin"] = d, EQUIVALENCE_MARGIN
+            c = with_differences(d, fa, fb, b, a, kind)
+            c["margin"] = EQUIVALENCE_MARGIN
             out.append(c)
         return out
     return fn
@@ -314,8 +311,8 @@ def rule_replay_superior(a, bs, key=POSITION_RMSE):
         out = []
         for b in bs:
             va, vb, failures = replay_pairs(results, a, b, key)
-            c = stats.compare(va, vb, name_a=a, name_b=b, metric="position RMSE (m)")
-            c["d"] = [y - x for x, y in zip(va, vb)]
+            c = with_differences([y - x for x, y in zip(va, vb)], 0, 0, a, b,
+                                 METRIC_NAMES["rmse"])
             c["excluded"] = failures
             out.append(c)
         return out
