@@ -1,5 +1,5 @@
 cmake_minimum_required(VERSION 3.18)
-project(ocslam VERSION 0.6.0 LANGUAGES CXX)
+project(ocslam VERSION 0.7.0 LANGUAGES CXX)
 
 # Release by default: every figure this project prints is a timing or a long Monte-Carlo run.
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)

@@ -25,8 +25,8 @@ int main(int argc, char** argv) {
                  "                         [--shard K/N --partial FILE]   (docs/sharding.md)");
     cli.filters(&c.filters, "all",
                 "estimators, comma separated (ideal-ekf std-ekf fej-ekf oc-ekf std-ukf oc-ukf "
-                "full-ukf isam-like) or 'all' (without isam-like, the slow smoother: name it, "
-                "'all,isam-like')")
+                "full-ukf isam-like isam-1.6) or 'all' (without the smoothers isam-like and "
+                "isam-1.6: name them, 'all,isam-like,isam-1.6')")
         .json(&c.json_path, "write the results as JSON to this file")
         .outDir(&c.out_dir,
                 "write per-step curves (RMSE over runs, mean NEES), one CSV per estimator, to "

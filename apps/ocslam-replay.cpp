@@ -24,8 +24,9 @@ int main(int argc, char** argv) {
         .format(&c.input.format, "corner-log | victoria-isam | victoria-raw | mrclam | g2o")
         .filters(&c.filters, "all",
                  "estimators, comma separated: ideal-ekf std-ekf fej-ekf oc-ekf std-ukf oc-ukf "
-                 "full-ukf isam-like, or 'all' (every one the input supports except isam-like, "
-                 "which runs only when named: 'all,isam-like'; ideal-ekf needs TRUTH lines)")
+                 "full-ukf isam-like isam-1.6, or 'all' (every one the input supports except the "
+                 "smoothers isam-like and isam-1.6, which run only when named: "
+                 "'all,isam-like,isam-1.6'; ideal-ekf needs TRUTH lines)")
         .maxPoses(&c.input.max_poses)
         .json(&c.json_path, "write the results as JSON to this file")
         .outDir(&c.out_dir,

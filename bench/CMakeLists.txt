@@ -11,6 +11,6 @@ if(OCSLAM_BUILD_BENCHMARKS)
   target_link_libraries(ocslam-bench PRIVATE ocslam_perf_common benchmark::benchmark)
 endif()
 
-add_executable(ocslam-perf ocslam_perf.cpp)
+add_executable(ocslam-perf ocslam_perf.cpp perf_json.cpp perf_memory.cpp perf_scaling.cpp perf_victoria.cpp)
 target_link_libraries(ocslam-perf PRIVATE ocslam_perf_common Boost::program_options
                       nlohmann_json::nlohmann_json)

@@ -5,8 +5,7 @@
 # with them and runs one target. The sources the loaders use are compiled a second time here,
 # with coverage instrumentation and AddressSanitizer + UndefinedBehaviorSanitizer, into
 # ocslam_fuzz_lib, linked before the regular ocslam library, which supplies what the loaders
-# reach only indirectly (map_reference.cpp's summary comment needs the MAP solver, which needs
-# the estimators: compiled uninstrumented, they are not fuzzed). The JSON targets add the
+# reach only indirectly (compiled uninstrumented, it is not fuzzed). The JSON targets add the
 # readers and writers of output/ they go through, with the statistics of eval/ and the report
 # rows of replay/ (the rest of those layers stays uninstrumented). The regular library and apps
 # are otherwise unaffected.
@@ -19,9 +18,10 @@ set(OCSLAM_FUZZ_SANITIZERS -fsanitize=address,undefined -fno-sanitize-recover=al
                            -fno-omit-frame-pointer)
 set(lib ${PROJECT_SOURCE_DIR}/lib/ocslam)
 file(GLOB OCSLAM_FUZZ_LIB_SOURCES CONFIGURE_DEPENDS ${lib}/io/*.cpp ${lib}/core/*.cpp
-     ${lib}/models/*.cpp ${lib}/batch/map_reference.cpp)
+     ${lib}/models/*.cpp)
 list(APPEND OCSLAM_FUZZ_LIB_SOURCES ${lib}/output/result_table.cpp
-     ${lib}/output/monte_carlo_partial.cpp ${lib}/output/monte_carlo_files.cpp
+     ${lib}/output/monte_carlo_partial.cpp ${lib}/output/accumulator_json.cpp
+     ${lib}/output/monte_carlo_files.cpp
      ${lib}/eval/exact_sum.cpp ${lib}/eval/truth_metrics.cpp ${lib}/eval/run_statistics.cpp
      ${lib}/replay/monte_carlo_report.cpp)
 add_library(ocslam_fuzz_lib STATIC ${OCSLAM_FUZZ_LIB_SOURCES})

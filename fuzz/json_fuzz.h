@@ -2,7 +2,7 @@
 // The JSON readers of ocslam-table (docs/reliability.md): results (io::loadJsonFile, then
 // output::aggregateResults) and partials (output::mergePartials, ocslam-table --merge), and a
 // check of what they promise. Used by fuzz/loader_fuzz.h (the libFuzzer targets and the
-// corpus-mutation test of tests/malformed_inputs_test.cpp).
+// corpus-mutation test of tests/io/malformed_inputs_test.cpp).
 //
 // The promise: either a table (a merged study) whose every number is finite, or
 // core::InputError whose message starts with the path of one of the files read and stays short
@@ -91,11 +91,12 @@ inline std::string checkMergedStudy(const output::MergedStudy& m) {
   std::string bad = firstNonFinite(output::monteCarloJson(m.study, m.result, m.threads));
   if (!bad.empty()) return "merged result JSON: " + bad + " is not finite";
   for (const eval::EstimatorReport& r : replay::monteCarloRows(m.result))
-    if (!std::isfinite(r.cpu_time_s) || !std::isfinite(r.errors.robot_position_rmse_m) ||
-        !std::isfinite(r.errors.robot_heading_rmse_rad) ||
-        !std::isfinite(r.errors.robot_pose_nees) ||
-        !std::isfinite(r.errors.landmark_position_rmse_m) ||
-        !std::isfinite(r.errors.landmark_position_nees))
+    if (!std::isfinite(r.work.cpu_time_s) ||
+        !std::isfinite(r.accuracy.errors.robot_position_rmse_m) ||
+        !std::isfinite(r.accuracy.errors.robot_heading_rmse_rad) ||
+        !std::isfinite(r.accuracy.errors.robot_pose_nees) ||
+        !std::isfinite(r.accuracy.errors.landmark_position_rmse_m) ||
+        !std::isfinite(r.accuracy.errors.landmark_position_nees))
       return r.name + ": a table number is not finite";
   for (const replay::MonteCarloEstimatorResult& e : m.result.estimators)
     for (const eval::MonteCarloAccumulator* a : {&e.accumulator, &e.accumulator_without_diverged}) {

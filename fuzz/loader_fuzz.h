@@ -1,6 +1,6 @@
 #pragma once
 // One input through one loader, and a check of what the loader promises. Shared by the libFuzzer
-// targets (fuzz/fuzz_loader.cpp) and the corpus-mutation test (tests/malformed_inputs_test.cpp).
+// targets (fuzz/fuzz_loader.cpp) and the corpus-mutation test (tests/io/malformed_inputs_test.cpp).
 //
 // The promise of every loader: it either returns data an estimator can use -- finite numbers,
 // strictly increasing step times with finite steps between them, covariances that are finite,
@@ -30,11 +30,11 @@
 #include <vector>
 
 #include "json_fuzz.h"
-#include "ocslam/batch/map_reference.h"
 #include "ocslam/core/angles.h"
 #include "ocslam/core/input_error.h"
 #include "ocslam/io/dataset.h"
 #include "ocslam/io/json_file.h"
+#include "ocslam/io/map_reference.h"
 
 namespace ocslam::fuzz {
 
@@ -208,10 +208,10 @@ inline std::string checkRecording(const core::Recording& rec) {
   return "";
 }
 
-inline std::string checkReference(const batch::MapReference& ref) {
+inline std::string checkReference(const io::MapReference& ref) {
   if (ref.poses.empty()) return "reference without poses";
   for (std::size_t k = 0; k < ref.poses.size(); ++k) {
-    const batch::ReferencePose& p = ref.poses[k];
+    const io::ReferencePose& p = ref.poses[k];
     const std::string at = "reference pose " + std::to_string(k) + ": ";
     if (!std::isfinite(p.t) || !p.x.allFinite()) return at + "not finite";
     if (k > 0 && p.t < ref.poses[k - 1].t) return at + "time decreases";
@@ -343,7 +343,7 @@ inline std::string runInput(Target target, Workspace& ws, const std::uint8_t* da
       const std::string path = ws.dir() + "/input.ref";
       writeBytes(path, in);
       try {
-        bad = checkReference(batch::loadMapReference(path));
+        bad = checkReference(io::loadMapReference(path));
       } catch (const core::InputError& e) {
         bad = checkInputError(e, path, in);
       }

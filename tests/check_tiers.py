@@ -1,20 +1,19 @@
 #!/usr/bin/env python3
-"""Checks that every test case that runs an app or reads the datasets has a tier (tests/README.md).
+"""Checks that every test file has a tier and a layer, and every case fits its file's tier.
 
-A test case runs an app when its body, or a function or class of its file that it uses (followed
-to any depth), calls appPath(), run() or names OCSLAM_BIN_DIR; it reads the datasets when they
-call datasetsDir(), datasetAvailable() or SKIP_WITHOUT(). Such a case must be matched by a
-pattern of a list of tests/CMakeLists.txt that fits (otherwise it lands in `unit`): one that runs
-an app by the app or the app-and-dataset list, one that reads the datasets by the dataset or the
-app-and-dataset list, one that does both by the app-and-dataset list; the soak list fits all.
-Parameterised cases are checked under each INSTANTIATE_TEST_SUITE_P prefix of their file, as
-Prefix/Suite.Name/0.
+The tier of a test file is in its name (tests/README.md): <topic>_test.cpp unit,
+<topic>_app_test.cpp app, <topic>_dataset_test.cpp dataset, <topic>_app_dataset_test.cpp app and
+dataset, <topic>_soak_test.cpp soak; the file lives in tests/<layer>/, a layer of lib/ocslam.
+A test case runs an app when its body, or a function or class of its file or of a header of its
+folder that it uses (followed to any depth), calls appPath(), run() or names OCSLAM_BIN_DIR; it
+reads the datasets when they call datasetsDir(), datasetAvailable() or SKIP_WITHOUT(). A unit
+case may need neither, an app case may run apps, a dataset case may read the datasets, an
+app-and-dataset case both; a soak case anything. Parameterised cases are reported under each
+INSTANTIATE_TEST_SUITE_P prefix of their file, as Prefix/Suite.Name/0.
 
-Usage: check_tiers.py TESTS_DIR (prints each case without a fitting tier; exit status 1 if any).
+Usage: check_tiers.py TESTS_DIR (prints each misplaced file or case; exit status 1 if any).
 """
 
-import fnmatch
-import glob
 import os
 import re
 import sys
@@ -24,15 +23,16 @@ MARKERS = {
     "app": re.compile(r"\bappPath\s*\(|\bOCSLAM_BIN_DIR\b|(?<![\w.>])(?<!void )run\s*\("),
     "dataset": re.compile(r"\bdatasetsDir\s*\(|\bdatasetAvailable\s*\(|\bSKIP_WITHOUT\s*\("),
 }
-LISTS = ("OCSLAM_SOAK_TESTS", "OCSLAM_DATASET_TESTS", "OCSLAM_APP_TESTS",
-         "OCSLAM_APP_DATASET_TESTS")
-# The lists that fit a case, by what it needs.
-FITTING = {
-    frozenset({"app"}): {"OCSLAM_APP_TESTS", "OCSLAM_APP_DATASET_TESTS", "OCSLAM_SOAK_TESTS"},
-    frozenset({"dataset"}): {"OCSLAM_DATASET_TESTS", "OCSLAM_APP_DATASET_TESTS",
-                             "OCSLAM_SOAK_TESTS"},
-    frozenset({"app", "dataset"}): {"OCSLAM_APP_DATASET_TESTS", "OCSLAM_SOAK_TESTS"},
-}
+LAYERS = ("core", "models", "io", "sim", "estimators", "association", "eval", "batch",
+          "registry", "replay", "output", "app")
+# File-name ending -> (tier, what its cases may need); the longest endings first.
+TIERS = (
+    ("_app_dataset_test.cpp", "app and dataset", {"app", "dataset"}),
+    ("_app_test.cpp", "app", {"app"}),
+    ("_dataset_test.cpp", "dataset", {"dataset"}),
+    ("_soak_test.cpp", "soak", {"app", "dataset"}),
+    ("_test.cpp", "unit", set()),
+)
 TEST_HEAD = re.compile(r"\bTEST(_F|_P)?\s*\(\s*(\w+)\s*,\s*(\w+)\s*\)\s*$")
 FUNCTION_HEAD = re.compile(r"(\w+)\s*\((?:[^()]|\([^()]*\))*\)\s*(?:const\s*)?(?:->[^{]*)?$")
 CLASS_HEAD = re.compile(r"\b(?:class|struct)\s+(\w+)\b[^;]*$")
@@ -101,29 +101,19 @@ def needs(body, helpers):
     return found
 
 
-def tier_patterns(cmake_text):
-    """List name -> its gtest name patterns."""
-    patterns = {}
-    for name in LISTS:
-        m = re.search(r"set\(" + name + r"\s(.*?)\)\s*$", cmake_text, re.S | re.M)
-        if not m:
-            sys.exit("check_tiers.py: no list %s in tests/CMakeLists.txt" % name)
-        patterns[name] = re.findall(r'"([^"]+)"', m.group(1))
-    return patterns
+def file_tier(name):
+    """(tier, what its cases may need) of a test file's name."""
+    for ending, tier, allowed in TIERS:
+        if name.endswith(ending):
+            return tier, allowed
+    raise ValueError(name)
 
 
-def untiered(tests_dir):
-    patterns = tier_patterns(open(os.path.join(tests_dir, "CMakeLists.txt")).read())
-    missing, checked = [], 0
-    for path in sorted(glob.glob(os.path.join(tests_dir, "*_test.cpp"))):
-        text = strip(open(path, encoding="utf-8").read())
-        blocks = top_level_blocks(text)
-        prefixes = {}
-        for m in re.finditer(r"INSTANTIATE_TEST_SUITE_P\s*\(\s*(\w+)\s*,\s*(\w+)", text):
-            prefixes.setdefault(m.group(2), []).append(m.group(1))
-        # The file's functions and classes, and what each needs, to a fixed point.
-        helpers, bodies = {}, {}
-        for head, body in blocks:
+def helper_needs(texts):
+    """name -> (pattern, tiers) of the functions and classes of `texts` that need a tier."""
+    helpers, bodies = {}, {}
+    for text in texts:
+        for head, body in top_level_blocks(text):
             if TEST_HEAD.search(head):
                 continue
             m = CLASS_HEAD.search(head)
@@ -136,15 +126,44 @@ def untiered(tests_dir):
                 pattern = re.compile(r"(?<![\w.>])%s\s*[(<]" % name)
                 old = bodies.get(name, (pattern, ""))[1]
                 bodies[name] = (pattern, old + body)  # overloads share a name
-        changed = True
-        while changed:
-            changed = False
-            for name, (pattern, body) in bodies.items():
-                tiers = needs(body, {k: v for k, v in helpers.items() if k != name})
-                if tiers and helpers.get(name, (None, set()))[1] != tiers:
-                    helpers[name] = (pattern, tiers)
-                    changed = True
-        for head, body in blocks:
+    changed = True
+    while changed:
+        changed = False
+        for name, (pattern, body) in bodies.items():
+            tiers = needs(body, {k: v for k, v in helpers.items() if k != name})
+            if tiers and helpers.get(name, (None, set()))[1] != tiers:
+                helpers[name] = (pattern, tiers)
+                changed = True
+    return helpers
+
+
+def misplaced(tests_dir):
+    problems, checked = [], 0
+    paths = []
+    for root, dirs, files in os.walk(tests_dir):
+        dirs[:] = sorted(d for d in dirs if d not in ("corpus", "python"))
+        paths += [os.path.join(root, f) for f in sorted(files) if f.endswith("_test.cpp")]
+    for path in paths:
+        rel = os.path.relpath(path, tests_dir)
+        folder = os.path.dirname(rel)
+        if folder not in LAYERS:
+            problems.append("%s: not in a layer folder tests/<layer>/ (%s)"
+                            % (rel, ", ".join(LAYERS)))
+            continue
+        tier, allowed = file_tier(os.path.basename(path))
+        text = strip(open(path, encoding="utf-8").read())
+        # The headers of the file's own folder that it includes (its <topic>_fixtures.h).
+        local = []
+        if folder:
+            for inc in re.findall(r'#include\s*"([^"/]+)"', open(path, encoding="utf-8").read()):
+                header = os.path.join(os.path.dirname(path), inc)
+                if os.path.exists(header):
+                    local.append(strip(open(header, encoding="utf-8").read()))
+        helpers = helper_needs(local + [text])
+        prefixes = {}
+        for m in re.finditer(r"INSTANTIATE_TEST_SUITE_P\s*\(\s*(\w+)\s*,\s*(\w+)", text):
+            prefixes.setdefault(m.group(2), []).append(m.group(1))
+        for head, body in top_level_blocks(text):
             m = TEST_HEAD.search(head)
             what = needs(body, helpers) if m else set()
             if not what:
@@ -155,24 +174,21 @@ def untiered(tests_dir):
                 names = ["%s/%s.%s/0" % (p, suite, case) for p in prefixes.get(suite, [])]
             for name in names:
                 checked += 1
-                lists = [k for k, ps in patterns.items()
-                         if any(fnmatch.fnmatchcase(name, p) for p in ps)]
-                if not set(lists) & FITTING[frozenset(what)]:
-                    missing.append("%s: %s (%s; in %s)" % (
-                        os.path.basename(path), name, " and ".join(sorted(what)),
-                        " and ".join(lists) if lists else "no list, so unit"))
-    return missing, checked
+                if not what <= allowed:
+                    problems.append("%s: %s needs %s, but the file's tier is %s" % (
+                        rel, name, " and ".join(sorted(what)), tier))
+    return problems, checked, len(paths)
 
 
 def main():
     if len(sys.argv) != 2:
         sys.exit(__doc__)
-    missing, checked = untiered(sys.argv[1])
-    for line in missing:
-        print("no fitting tier: " + line)
-    print("%d test cases run an app or read the datasets; %d have no fitting tier"
-          % (checked, len(missing)))
-    return 1 if missing else 0
+    problems, checked, files = misplaced(sys.argv[1])
+    for line in problems:
+        print("misplaced: " + line)
+    print("%d test files; %d test cases run an app or read the datasets; %d problems"
+          % (files, checked, len(problems)))
+    return 1 if problems else 0
 
 
 if __name__ == "__main__":

@@ -34,10 +34,11 @@ int main(int argc, char** argv) {
     input.path = argv[1];
     const io::Dataset data = app::loadInput(input, app::inputFormat(input));
     const auto reference = replay::selectReference(data, {});
+    replay::EvaluationOptions evaluation;
+    evaluation.reference = reference ? &*reference : nullptr;
     std::vector<eval::EstimatorReport> rows;
     for (const char* name : {"std-ekf", "inflated-ekf", "oc-ukf"})
-      rows.push_back(
-          replay::runAndScore(data.recording, name, {}, reference ? &*reference : nullptr).report);
+      rows.push_back(replay::runAndScore(data.recording, name, evaluation).report);
     std::cout << eval::formatTable("Replay of " + input.path, rows);
     return 0;
   } catch (const std::exception& e) {

@@ -28,7 +28,8 @@ def range_bearing(better, worse_rmse=1.0, seed=0, **kw):
     """A Table I block where `better` has RMSE 0.7 of the others and NEES near 3, the others
     RMSE worse_rmse and NEES near 6; with the Ideal-EKF near 3."""
     base = runs(N, worse_rmse, 6.0, seed=seed, rmse_sd=0.2, nees_sd=0.5)
-    names = ["ideal-ekf", "std-ekf", "fej-ekf", "oc-ekf", "std-ukf", "oc-ukf", "isam-like"]
+    names = ["ideal-ekf", "std-ekf", "fej-ekf", "oc-ekf", "std-ukf", "oc-ukf", "isam-like",
+             "isam-1.6"]
     est = {}
     for k, n in enumerate(names):
         if n == better or n == "ideal-ekf":
@@ -77,9 +78,9 @@ def test_they_do_not_hold_when_the_ocukf_is_worse(cid):
 
 
 def test_no_difference_is_undecided():
-    names = ["ideal-ekf", "std-ekf", "oc-ekf", "std-ukf", "oc-ukf", "isam-like"]
+    names = ["ideal-ekf", "std-ekf", "oc-ekf", "std-ukf", "oc-ukf", "isam-like", "isam-1.6"]
     d = {"table1": table([mc_result(symmetric(names, seed=s), seed=s + 1) for s in range(4)])}
-    for cid in ("C1", "C2", "C3", "C5"):
+    for cid in ("C1", "C2", "C3", "C5", "C5 (isam-like)"):
         assert verdict(cid, d)["verdict"] == C.UNDECIDED, cid
 
 
@@ -90,20 +91,25 @@ def test_blocks_that_disagree_are_flagged_seed_sensitive():
     assert r["seed_sensitive"]
 
 
-def test_consistency_is_the_distance_from_three_not_lower_nees():
-    # Every NEES below 3: the OC filters at 2.8, isam-like at 1.2 (lower, yet less consistent).
+@pytest.mark.parametrize("cid,smoother", [("C11", "isam-1.6"), ("C11 (isam-like)", "isam-like")])
+def test_consistency_is_the_distance_from_three_not_lower_nees(cid, smoother):
+    # Every NEES below 3: the OC filters at 2.8, the smoother at 1.2 (lower, yet less
+    # consistent); the other smoother's figures would say the opposite and are not read.
+    other = "isam-like" if smoother == "isam-1.6" else "isam-1.6"
     base = runs(N, 1.0, 2.8, seed=4, rmse_sd=0.1, nees_sd=0.05)
     mc = mc_result({"oc-ekf": shifted(base, 1.0, seed=1, jitter=0.02),
                     "oc-ukf": shifted(base, 1.0, seed=2, jitter=0.02),
-                    "isam-like": shifted(base, 1.0, nees=1.2, seed=3, jitter=0.02)})
-    r = verdict("C11", {"indoor": {"mc": mc}})
+                    smoother: shifted(base, 1.0, nees=1.2, seed=3, jitter=0.02),
+                    other: shifted(base, 1.0, nees=2.9, seed=3, jitter=0.02)})
+    r = verdict(cid, {"indoor": {"mc": mc}})
     assert r["verdict"] == C.HOLDS, r["evidence"]
-    assert r["group"] == C.GROUP_ISAM
+    assert r["group"] == (C.GROUP_PAPER if smoother == "isam-1.6" else C.GROUP_ISAM)
     # and NEES far above 3 is as inconsistent as far below
     mc = mc_result({"oc-ekf": shifted(base, 1.0, nees=9.0, seed=1, jitter=0.02),
                     "oc-ukf": shifted(base, 1.0, nees=8.0, seed=2, jitter=0.02),
-                    "isam-like": shifted(base, 1.0, nees=2.9, seed=3, jitter=0.02)})
-    assert verdict("C11", {"indoor": {"mc": mc}})["verdict"] == C.FAILS
+                    smoother: shifted(base, 1.0, nees=2.9, seed=3, jitter=0.02),
+                    other: shifted(base, 1.0, nees=1.2, seed=3, jitter=0.02)})
+    assert verdict(cid, {"indoor": {"mc": mc}})["verdict"] == C.FAILS
 
 
 def test_closest_to_the_ideal_ekf_is_per_run():
@@ -131,13 +137,24 @@ def test_c4_gain_in_nees_larger_than_in_rmse():
     assert verdict("C4", d)["verdict"] == C.FAILS
 
 
-def test_c5_needs_both_oc_filters_better_than_isam_like():
-    d = {"table1": table([range_bearing("isam-like", seed=s) for s in range(2)])}
+def test_c5_needs_both_oc_filters_better_than_isam_16_and_its_isam_like_row_than_isam_like():
+    d = {"table1": table([range_bearing("isam-1.6", seed=s) for s in range(2)])}
     assert verdict("C5", d)["verdict"] == C.FAILS
     base = runs(N, 1.0, 6.0, seed=7, rmse_sd=0.2, nees_sd=0.3)
+    # Each row reads its own smoother: isam-1.6 behind the OC filters, isam-like ahead of them.
+    oc = {"oc-ekf": shifted(base, 0.7, nees=3.0, seed=1, jitter=0.05),
+          "oc-ukf": shifted(base, 0.7, nees=3.0, seed=2, jitter=0.05)}
+    both = dict(oc, **{"isam-1.6": base, "isam-like": shifted(base, 0.5, nees=3.0, seed=3)})
+    assert verdict("C5", {"table1": table([mc_result(both)])})["verdict"] == C.HOLDS
+    assert verdict("C5 (isam-like)", {"table1": table([mc_result(both)])})["verdict"] == C.FAILS
     est = {"oc-ekf": shifted(base, 0.7, nees=3.0, seed=1, jitter=0.05),
-           "oc-ukf": shifted(base, 0.7, nees=3.0, seed=2, jitter=0.05), "isam-like": base}
-    assert verdict("C5", {"table1": table([mc_result(est)])})["verdict"] == C.HOLDS
+           "oc-ukf": shifted(base, 0.7, nees=3.0, seed=2, jitter=0.05), "isam-1.6": base}
+    r = verdict("C5", {"table1": table([mc_result(est)])})
+    assert r["verdict"] == C.HOLDS
+    assert {c["b"] for c in r["comparisons"]} == {"isam-1.6"}
+    # without isam-like's runs its row cannot be decided
+    assert verdict("C5 (isam-like)", {"table1": table([mc_result(est)])})["verdict"] == \
+        C.NOT_MEASURABLE
 
 
 @pytest.mark.parametrize("cid,a,b", [("C6", "std-ukf", "std-ekf"), ("C7", "oc-ukf", "oc-ekf")])
@@ -225,27 +242,44 @@ def test_c12_cpu_ratio_against_the_papers_threshold():
 
 
 def test_c13_one_recording_is_undecided():
-    d = {"victoria": {"raw": replay_result({"oc-ukf": 3.0, "oc-ekf": 6.0, "isam-like": 4.0})}}
-    for cid in ("C13", "C13b"):
+    d = {"victoria": {"raw": replay_result({"oc-ukf": 3.0, "oc-ekf": 6.0, "isam-like": 4.0,
+                                            "isam-1.6": 5.0})}}
+    for cid, b in (("C13", "oc-ekf"), ("C13b", "isam-1.6"), ("C13b (isam-like)", "isam-like")):
         r = verdict(cid, d)
         assert r["verdict"] == C.UNDECIDED
         assert r["comparisons"][0]["wins"] == 1
+        assert r["comparisons"][0]["b"] == b
 
 
 def test_c14_cpu_ratio_over_repetitions():
+    # isam-1.6 timed the paper's way: its total less its marginal covariances (half its time
+    # here) and the association; isam-like's row by its total.
     def reps(a, b, n=6):
         return [{"filters": [{"name": "oc-ukf", "cpu_time_s": a * (1 + 0.01 * k)},
-                             {"name": "isam-like", "cpu_time_s": b}]} for k in range(n)]
-    assert verdict("C14", {"victoria": {"graph_cpu_repeats": reps(0.03, 0.9)}})["verdict"] == \
-        C.FAILS
-    assert verdict("C14", {"victoria": {"graph_cpu_repeats": reps(1.0, 1.0)}})["verdict"] == \
-        C.HOLDS
-    # a range straddling the threshold is undecided
-    r = verdict("C14", {"victoria": {"graph_cpu_repeats": reps(1.08, 1.0)}})
-    assert r["verdict"] == C.UNDECIDED
-    # five repetitions cannot bound the median at 95 % (P(all on one side) = 1/16)
-    assert verdict("C14", {"victoria": {"graph_cpu_repeats": reps(1.0, 1.0, 5)}})["verdict"] \
-        == C.NOT_MEASURABLE
+                             {"name": "isam-like", "cpu_time_s": b},
+                             {"name": "isam-1.6", "cpu_time_s": 2 * b + 0.1,
+                              "counters": {"covariance_cpu_s": b, "association_cpu_s": 0.1}}]}
+                for k in range(n)]
+    for cid in ("C14", "C14 (isam-like)"):
+        assert verdict(cid, {"victoria": {"graph_cpu_repeats": reps(0.03, 0.9)}})["verdict"] \
+            == C.FAILS, cid
+        assert verdict(cid, {"victoria": {"graph_cpu_repeats": reps(1.0, 1.0)}})["verdict"] \
+            == C.HOLDS, cid
+        # a range straddling the threshold is undecided
+        r = verdict(cid, {"victoria": {"graph_cpu_repeats": reps(1.08, 1.0)}})
+        assert r["verdict"] == C.UNDECIDED, cid
+        # five repetitions cannot bound the median at 95 % (P(all on one side) = 1/16)
+        assert verdict(cid, {"victoria": {"graph_cpu_repeats": reps(1.0, 1.0, 5)}})["verdict"] \
+            == C.NOT_MEASURABLE, cid
+    r = verdict("C14", {"victoria": {"graph_cpu_repeats": reps(1.0, 1.0)}})
+    assert r["comparisons"][0]["b"] == "isam-1.6"
+    assert r["comparisons"][0]["median"] == pytest.approx(1.025, rel=1e-6)  # 1.0..1.05 over 1.0
+    # without its covariance counter isam-1.6 cannot be timed the paper's way
+    bare = reps(1.0, 1.0)
+    for r in bare:
+        del r["filters"][2]["counters"]
+    assert verdict("C14", {"victoria": {"graph_cpu_repeats": bare}})["verdict"] == \
+        C.NOT_MEASURABLE
 
 
 def cost(std_ekf, std_ukf, oc_ukf, full):
@@ -298,9 +332,11 @@ def test_failed_runs_count_against_the_estimator_that_failed():
     assert r["verdict"] != C.HOLDS
 
 
-def test_the_tally_counts_only_the_papers_filter_claims():
+def test_the_tally_counts_the_papers_claims_with_isam_16_and_not_the_isam_like_rows():
     recs = C.evaluate_claims({})
     counts, total = C.tally(recs)
-    assert total == len([c for c in C.claim_list() if c.group == C.GROUP_PAPER])
-    assert {c.cid for c in C.claim_list() if c.group == C.GROUP_ISAM} == {"C5", "C11", "C13b",
-                                                                          "C14"}
+    assert total == len([c for c in C.claim_list() if c.group == C.GROUP_PAPER]) == 20
+    paper = {c.cid for c in C.claim_list() if c.group == C.GROUP_PAPER}
+    assert {"C5", "C11", "C13b", "C14"} <= paper
+    assert {c.cid for c in C.claim_list() if c.group == C.GROUP_ISAM} == {
+        "C5 (isam-like)", "C11 (isam-like)", "C13b (isam-like)", "C14 (isam-like)"}

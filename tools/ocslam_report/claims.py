@@ -20,8 +20,8 @@ import math
 
 from . import stats
 from .formatting import fmt, ratio
-from .names import (CPU, FAILED, FAILURE, ISAM, LABEL, PER_RUN, POSE_DIM, POSE_NEES,
-                    POSITION_RMSE)
+from .names import (ASSOCIATION_CPU, COUNTERS, COVARIANCE_CPU, CPU, FAILED, FAILURE, ISAM,
+                    ISAM_LIKE, LABEL, PER_RUN, POSE_DIM, POSE_NEES, POSITION_RMSE)
 from .runner import by_name
 
 HOLDS, FAILS, UNDECIDED = "holds", "does not hold", "undecided"
@@ -38,10 +38,16 @@ MIN_REPETITIONS = 6
 # C8's equivalence margin: within 10 %, as a log ratio.
 EQUIVALENCE_MARGIN = math.log(1.10)
 
-# The groups of claims: the filters' claims make the tally; the iSAM claims test ocslam's own
-# smoother (isam-like), which is not iSAM 1.6, and are reported apart until an isam-1.6
-# estimator exists.
+# The groups of claims: the paper's claims make the tally, the iSAM claims (C5, C11, C13b, C14)
+# among them decided against isam-1.6, iSAM 1.6 as the paper ran it; the same rules against
+# ocslam's own smoother (isam-like), which removes the mechanism the paper blames for iSAM's
+# errors, are reported apart ("C5 (isam-like)", ...) and not counted.
 GROUP_PAPER, GROUP_ISAM = "paper", "isam-like"
+
+
+def isam_like_id(cid):
+    """The id of an iSAM claim's row for isam-like, beside the claim itself."""
+    return "%s (%s)" % (cid, ISAM_LIKE)
 
 
 class Missing(LookupError):
@@ -341,19 +347,36 @@ def victoria(sub):
     return get
 
 
-def vp_cpu(d):
-    v = d.get("victoria") or {}
-    reps = v.get("graph_cpu_repeats")
-    if not reps:
-        raise Missing(v.get("graph_absent", "the Victoria Park graph did not run"))
-    rs = []
-    for r in reps:
-        a, b = by_name(r).get("oc-ukf"), by_name(r).get(ISAM)
-        if a and b and a.get(CPU) and b.get(CPU):
-            rs.append(a[CPU] / b[CPU])
-    if len(rs) < MIN_REPETITIONS:
-        raise Missing("fewer than %d repetitions of the graph replay" % MIN_REPETITIONS)
-    return [ratio_record("oc-ukf", ISAM, rs)]
+def cpu_without_covariances(f):
+    """An estimator's CPU time the way the paper timed iSAM: without its marginal covariances
+    (and the data association), from its counters (docs/outputs.md); None without them."""
+    c = f.get(COUNTERS) or {}
+    if f.get(CPU) is None or c.get(COVARIANCE_CPU) is None:
+        return None
+    return f[CPU] - c[COVARIANCE_CPU] - c.get(ASSOCIATION_CPU, 0.0)
+
+
+def vp_cpu(name, paper_way=False):
+    """C14's ratios over the graph's repetitions: the OC-UKF's total CPU over `name`'s, total
+    or (paper_way) without its marginal covariances."""
+    def get(d):
+        v = d.get("victoria") or {}
+        reps = v.get("graph_cpu_repeats")
+        if not reps:
+            raise Missing(v.get("graph_absent", "the Victoria Park graph did not run"))
+        rs = []
+        for r in reps:
+            a, b = by_name(r).get("oc-ukf"), by_name(r).get(name)
+            if not a or not b or not a.get(CPU):
+                continue
+            t = cpu_without_covariances(b) if paper_way else b.get(CPU)
+            if t:
+                rs.append(a[CPU] / t)
+        if len(rs) < MIN_REPETITIONS:
+            raise Missing("fewer than %d repetitions of the graph replay with %s" % (
+                MIN_REPETITIONS, LABEL.get(name, name)))
+        return [ratio_record("oc-ukf", name, rs)]
+    return get
 
 
 # The deterministic claims (cost exponents, observability ranks): two-valued.
@@ -432,6 +455,14 @@ T1, T2 = blocks_of("table1"), blocks_of("table2", "plain")
 INDOOR = single("indoor", "mc")
 
 
+# The iSAM claims' lines of the paper (each decided against isam-1.6, and again against
+# isam-like beside it).
+C5_TEXT = "The OC-EKF and the OC-UKF are slightly more accurate and consistent than iSAM."
+C11_TEXT = "Indoors, the OC-EKF and the OC-UKF are more consistent than iSAM."
+C13B_TEXT = "On Victoria Park the OC-UKF is more accurate than iSAM."
+C14_TEXT = "On Victoria Park the OC-UKF's CPU time is comparable to iSAM's (within about 10 %)."
+
+
 def claim_list():
     C = []
 
@@ -454,9 +485,8 @@ def claim_list():
         "per run, the OC-UKF's consistency gain |ln(N_OC-EKF/3)| - |ln(N_OC-UKF/3)| above its "
         "accuracy gain ln(RMSE_OC-EKF / RMSE_OC-UKF)", GROUP_PAPER, T1,
         rule_gain_nees_over_rmse)
-    add("C5", "VII-A, Table I", "The OC-EKF and the OC-UKF are slightly more accurate and "
-        "consistent than iSAM.", "accuracy and consistency: per-run position RMSE and "
-        "|ln(NEES/3)| of both below isam-like's", GROUP_ISAM, T1,
+    add("C5", "VII-A, Table I", C5_TEXT, "accuracy and consistency: per-run position RMSE and "
+        "|ln(NEES/3)| of both below iSAM 1.6's", GROUP_PAPER, T1,
         rule_both_superior(["oc-ekf", "oc-ukf"], ISAM, BOTH))
     add("C6", "VII-B, Table II", "In bearing-only SLAM the Std-UKF is more accurate and more "
         "consistent than the Std-EKF.", "accuracy and consistency: per-run position RMSE and "
@@ -478,9 +508,8 @@ def claim_list():
         "Std-EKF, the Std-UKF and the OC-EKF.", "accuracy: position RMSE against Vicon, paired "
         "by MRCLAM robot where both scored, of the OC-UKF below the three", GROUP_PAPER,
         mrclam_results, rule_replay_superior("oc-ukf", ["std-ekf", "std-ukf", "oc-ekf"]))
-    add("C11", "VIII-A, Table III", "Indoors, the OC-EKF and the OC-UKF are more consistent "
-        "than iSAM.", "consistency: per-run |ln(NEES/3)| against the truth, indoor Monte Carlo, "
-        "of both below isam-like's", GROUP_ISAM, INDOOR,
+    add("C11", "VIII-A, Table III", C11_TEXT, "consistency: per-run |ln(NEES/3)| against the "
+        "truth, indoor Monte Carlo, of both below iSAM 1.6's", GROUP_PAPER, INDOOR,
         rule_both_superior(["oc-ekf", "oc-ukf"], ISAM, CONS))
     add("C12", "VIII-A, Lemma IV.1", "The two UKFs take about the same CPU time as the two "
         "EKFs.", "cost: per-run CPU ratios Std-UKF/Std-EKF and OC-UKF/OC-EKF, indoor Monte "
@@ -491,14 +520,13 @@ def claim_list():
         "OC-EKF.", "accuracy: position RMSE against GPS on the raw log with ocslam's "
         "association, the OC-UKF below the OC-EKF (one recording)", GROUP_PAPER,
         victoria("raw"), rule_replay_superior("oc-ukf", ["oc-ekf"]))
-    add("C13b", "VIII-B, Table IV", "On Victoria Park the OC-UKF is more accurate than iSAM.",
-        "accuracy: position RMSE against GPS on the raw log, the OC-UKF below isam-like's "
-        "(one recording)", GROUP_ISAM, victoria("raw"), rule_replay_superior("oc-ukf", [ISAM]))
-    add("C14", "VIII-B, Table IV", "On Victoria Park the OC-UKF's CPU time is comparable to "
-        "iSAM's (within about 10 %).", "cost: OC-UKF/isam-like total CPU ratio on the graph over "
-        "6 repetitions, 95 %% interval of the median within [1/%.2f, %.2f]" % (
-            COMPARABLE_RATIO, COMPARABLE_RATIO),
-        GROUP_ISAM, vp_cpu, None)
+    add("C13b", "VIII-B, Table IV", C13B_TEXT, "accuracy: position RMSE against GPS on the raw "
+        "log, the OC-UKF below iSAM 1.6's (one recording)", GROUP_PAPER, victoria("raw"),
+        rule_replay_superior("oc-ukf", [ISAM]))
+    add("C14", "VIII-B, Table IV", C14_TEXT, "cost: the OC-UKF's total CPU over iSAM 1.6's "
+        "without its marginal covariances (the paper's timing of iSAM) on the graph over 6 "
+        "repetitions, 95 %% interval of the median within [1/%.2f, %.2f]" % (
+            COMPARABLE_RATIO, COMPARABLE_RATIO), GROUP_PAPER, vp_cpu(ISAM, paper_way=True), None)
     add("C15", "IV, Lemma IV.1", "With the constant-size sampling the UKF update costs "
         "O(n^2), the same order as the EKF's.",
         "fitted log-log exponents of the Std-UKF's and OC-UKF's time per update within 0.3 of "
@@ -519,6 +547,20 @@ def claim_list():
         "subspace is smaller than 3; the OC-EKF keeps 3.",
         "nullspace dimension below 3 for the Std-EKF and 3 for the OC-EKF",
         GROUP_PAPER, nothing, c_ekf_nullspace)
+    # The iSAM claims' rules against ocslam's own smoother, beside them (not counted).
+    add(isam_like_id("C5"), "VII-A, Table I", C5_TEXT, "accuracy and consistency: per-run "
+        "position RMSE and |ln(NEES/3)| of both below isam-like's", GROUP_ISAM, T1,
+        rule_both_superior(["oc-ekf", "oc-ukf"], ISAM_LIKE, BOTH))
+    add(isam_like_id("C11"), "VIII-A, Table III", C11_TEXT, "consistency: per-run |ln(NEES/3)| "
+        "against the truth, indoor Monte Carlo, of both below isam-like's", GROUP_ISAM, INDOOR,
+        rule_both_superior(["oc-ekf", "oc-ukf"], ISAM_LIKE, CONS))
+    add(isam_like_id("C13b"), "VIII-B, Table IV", C13B_TEXT, "accuracy: position RMSE against "
+        "GPS on the raw log, the OC-UKF below isam-like's (one recording)", GROUP_ISAM,
+        victoria("raw"), rule_replay_superior("oc-ukf", [ISAM_LIKE]))
+    add(isam_like_id("C14"), "VIII-B, Table IV", C14_TEXT, "cost: OC-UKF/isam-like total CPU "
+        "ratio on the graph over 6 repetitions, 95 %% interval of the median within "
+        "[1/%.2f, %.2f]" % (COMPARABLE_RATIO, COMPARABLE_RATIO), GROUP_ISAM,
+        vp_cpu(ISAM_LIKE), None)
     return C
 
 

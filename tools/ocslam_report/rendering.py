@@ -5,10 +5,10 @@ import os
 
 from . import claims as claims_mod
 from .formatting import fmt, ratio, secs, usecs
-from .names import LABEL, MARKER, METRICS, ORDER, PAPER, PAPER_ROWS
+from .names import ISAM, LABEL, MARKER, METRICS, ORDER, PAPER, PAPER_ROWS
 from .provenance import provenance, source_trees
 from .runner import by_name
-from .studies import SEED, SEED_BLOCKS
+from .studies import SEED, SEED_BLOCKS, SMOOTHERS
 
 
 def metric(result, name, key, stat="mean"):
@@ -89,6 +89,17 @@ def metric_table(res, table, names, extra_rows=(), mc_stats=True):
 CPU_ROW = ("Total CPU time", lambda f: secs(f.get("cpu_time_s")))
 
 
+def paper_way_cpu(f):
+    """iSAM 1.6's CPU time as the paper timed iSAM (Table IV: without the marginal covariances
+    for data association, and without the association); '-' for the others (isam-like times
+    only the recovery at its batch steps, not its marginal's updates between them)."""
+    t = claims_mod.cpu_without_covariances(f) if f.get("name") == ISAM else None
+    return "-" if t is None else secs(t)
+
+
+PAPER_WAY_CPU_LABEL = "CPU without marginal covariances and association (the paper's iSAM timing)"
+
+
 # The figures the report shows; the apps' other outputs in a figure folder (the CSVs behind
 # them, the per-estimator axis errors) are removed so that the report stays small.
 SHOWN = ("mc_nees.png", "mc_rmse.png", "mc_per_run.png", "replay_trajectory.png",
@@ -126,12 +137,12 @@ def section_table1(rep, md):
     if not r or "error" in r:
         md.append("Not run: %s\n" % (r or {}).get("error", "failed"))
         return
-    md.append("`ocslam-montecarlo --scenario table1 --runs %d --seed %d%s -f all,isam-like`: %d "
+    md.append("`ocslam-montecarlo --scenario table1 --runs %d --seed %d%s -f all,%s`: %d "
               "poses per run. Each cell: ocslam (paper). Means as in the paper (over runs and "
               "steps); the median, quantiles and diverged counts are over the runs "
               "(docs/simulation.md, \"Statistics\"). %s\n" % (
                   r["runs"], SEED, " --loops %d" % rep.size("table1_loops") if rep.q else "",
-                  r["poses"], blocks_note(r)))
+                  SMOOTHERS, r["poses"], blocks_note(r)))
     md.append(metric_table(r, "table1", ORDER))
     md.append(figures_md(rep, "table1", "Table I"))
     clear = r.get("clear")
@@ -319,6 +330,8 @@ def section_table4(rep, md):
             str(by_name(res)[n].get("landmarks_mapped", "-")) for n in names))
         lines.append("| Total CPU time, association included | %s |" % " | ".join(
             secs(cpu_of(res, n)) for n in names))
+        lines.append("| %s | %s |" % (PAPER_WAY_CPU_LABEL, " | ".join(
+            paper_way_cpu(by_name(res)[n]) for n in names)))
         md.append("\n".join(lines) + "\n")
         md.append(figures_md(rep, "victoria_raw", "Victoria Park raw"))
     else:
@@ -333,7 +346,7 @@ def section_table4(rep, md):
                                    fmt(mp.get("normalised_chi2"), 3)))
         md.append(metric_table(res, "", ORDER, [(
             "Total CPU time", lambda f: secs(f.get("cpu_time_s")) +
-            paper_cell("table4", f["name"], 1))]))
+            paper_cell("table4", f["name"], 1)), (PAPER_WAY_CPU_LABEL, paper_way_cpu)]))
     else:
         md.append("Graph: not measurable here: %s.\n" % v.get("graph_absent", "failed"))
 
@@ -451,10 +464,13 @@ def section_claims(claims, md, quick):
             " This quick report's blocks are small: its verdicts are weaker than the full "
             "report's." if quick else ""))
     for group, title in ((claims_mod.GROUP_PAPER, None),
-                         (claims_mod.GROUP_ISAM, "### The iSAM claims, as tests of isam-like\n\n"
-                          "ocslam's isam-like smoother is not iSAM 1.6: it differs in the "
-                          "mechanism the paper blames for iSAM's errors (docs/estimators.md). "
-                          "These verdicts are about isam-like and are not counted above.\n")):
+                         (claims_mod.GROUP_ISAM, "### The iSAM claims against isam-like\n\n"
+                          "C5, C11, C13b and C14 above are decided against isam-1.6, iSAM 1.6 "
+                          "with the paper's standard parameters. ocslam's own smoother, "
+                          "isam-like, removes the mechanism the paper blames for iSAM's errors "
+                          "(stale rows between batch steps: docs/estimators.md, \"The two "
+                          "smoothers side by side\"); the same rules against it, not counted "
+                          "above:\n")):
         mine = [c for c in claims if c["group"] == group]
         if title:
             md.append(title)
@@ -500,10 +516,13 @@ def decoded(comp):
 # What is known about a claim that does not hold or is undecided: printed under the claim
 # table (context for the reader, not part of the verdict).
 NOTES = {
-    "C5": "isam-like is not iSAM 1.6: at each batch step it relinearises every factor and "
-          "iterates to the batch MAP, and between batch steps it updates its marginal at the "
-          "current estimate (docs/results/isam-like.md), which removes the stale rows the paper "
-          "blames for iSAM's larger errors.",
+    "C5": "iSAM 1.6's column is ocslam's isam-1.6: iSAM 1.6's schedule and stale rows on "
+          "ocslam's factor graph, with iSAM's pose-0 prior (docs/estimators.md, \"iSAM 1.6 "
+          "(isam-1.6)\"; measured beside isam-like: docs/results/isam-1.6.md).",
+    "C5 (isam-like)": "isam-like is not iSAM 1.6: at each batch step it relinearises every "
+                      "factor and iterates to the batch MAP, and between batch steps it updates "
+                      "its marginal at the current estimate (docs/results/isam-like.md), which "
+                      "removes the stale rows the paper blames for iSAM's larger errors.",
     "C6": "at the paper's stated noise the heading random walk dominates every filter's error "
           "(docs/simulation.md, \"The information bound\"); the low-noise variant's verdict is "
           "given beside it.",
@@ -522,14 +541,20 @@ NOTES = {
            "(docs/datasets.md); recordings where an estimator failed its health checks are left "
            "out of its comparisons and listed.",
     "C11": "see C5.",
+    "C11 (isam-like)": "see C5 (isam-like).",
     "C12": "ocslam's EKFs and UKFs share one update path and cost the same order, but the UKF "
            "does more work per step by a constant factor (docs/performance.md); the paper's "
            "timings (1.006 and 1.012) were dominated by what both filters share.",
     "C13": "one recording cannot decide a comparison; ocslam replays the raw log with its own "
            "data association against GPS (docs/association.md).",
     "C13b": "see C13.",
-    "C14": "ocslam's filters are far faster than the paper's timings while its smoother does far "
-           "more work per step than an EKF (docs/performance.md).",
+    "C13b (isam-like)": "see C13.",
+    "C14": "ocslam's filters are far faster than the paper's timings, while iSAM 1.6's batch "
+           "steps (a relinearisation and a Cholesky of every factor every 100 steps) and its "
+           "Givens rows and back substitutions cost far more per step than an EKF update "
+           "(docs/results/isam-1.6.md).",
+    "C14 (isam-like)": "ocslam's filters are far faster than the paper's timings while its "
+                       "smoother does far more work per step than an EKF (docs/performance.md).",
 }
 
 

@@ -26,7 +26,9 @@ SEED = 1  # the seed of every single study and of the first Monte-Carlo block
 # "Seed blocks").
 SEED_BLOCKS = [1, 2, 3, 4]
 # The estimators of the indoor Monte Carlo (C9, C11, C12).
-INDOOR_MC_FILTERS = "ideal-ekf,std-ekf,oc-ekf,std-ukf,oc-ukf,isam-like"
+INDOOR_MC_FILTERS = "ideal-ekf,std-ekf,oc-ekf,std-ukf,oc-ukf,isam-like,isam-1.6"
+# The two smoothers, named after "all" (which leaves them out).
+SMOOTHERS = "isam-like,isam-1.6"
 
 
 def block_key(key, seed):
@@ -43,7 +45,7 @@ def montecarlo_blocks(rep, key, scenario, runs, loops, filters):
 def run_table1(rep):
     loops = rep.size("table1_loops") if rep.q else 0
     blocks = montecarlo_blocks(rep, "table1", "table1", rep.size("table1_runs"), loops,
-                               "all,isam-like")
+                               "all," + SMOOTHERS)
     main = dict(blocks[0])
     main["blocks"] = blocks
     main["clear"] = rep.montecarlo("table1-clear", "table1-clear", rep.size("table1_runs"),
@@ -69,10 +71,10 @@ def run_indoor(rep):
     ref = rep.path("json", "indoor.ref")
     r.run("indoor", [r.app("ocslam-map"), "-q", "-i", clog, "--out", ref,
                      "--json", rep.path("json", "indoor.map.json")], "indoor.map.txt")
-    r.run("indoor", [r.app("ocslam-replay"), "-q", "-i", clog, "-f", "all,isam-like", "-r", ref,
+    r.run("indoor", [r.app("ocslam-replay"), "-q", "-i", clog, "-f", "all," + SMOOTHERS, "-r", ref,
                      "--json", rep.path("json", "indoor.vs_map.json")] +
           rep.plot_args("indoor_vs_map"), "indoor.vs_map.txt")
-    r.run("indoor", [r.app("ocslam-replay"), "-q", "-i", clog, "-f", "all,isam-like",
+    r.run("indoor", [r.app("ocslam-replay"), "-q", "-i", clog, "-f", "all," + SMOOTHERS,
                      "--json", rep.path("json", "indoor.vs_truth.json")], "indoor.vs_truth.txt")
     remove_if_exists(clog, ref)  # regenerated from the seed; the report keeps the results
     # The claims' evidence: a Monte Carlo of the indoor scenario against the truth.
@@ -149,7 +151,7 @@ def run_victoria(rep):
     raw = rep.dataset("victoria_park_raw")
     if raw:
         r.run("victoria", [r.app("ocslam-replay"), "-q", "-i", raw, "-f",
-                           "std-ekf,oc-ekf,std-ukf,oc-ukf,isam-like",
+                           "std-ekf,oc-ekf,std-ukf,oc-ukf," + SMOOTHERS,
                            "--json", rep.path("json", "victoria_raw.json")] + mp +
               rep.plot_args("victoria_raw"), "victoria_raw.txt")
         res["raw"] = load(rep.path("json", "victoria_raw.json"))
@@ -163,18 +165,18 @@ def run_victoria(rep):
                            "--json", rep.path("json", "victoria_graph.map.json")] + mp,
               "victoria_graph.map.txt")
         r.run("victoria", [r.app("ocslam-replay"), "-q", "-i", graph, "-r", ref, "-f",
-                           "std-ekf,oc-ekf,std-ukf,oc-ukf,isam-like",
+                           "std-ekf,oc-ekf,std-ukf,oc-ukf," + SMOOTHERS,
                            "--json", rep.path("json", "victoria_graph.json")] + mp,
               "victoria_graph.txt")
         res["graph"] = load(rep.path("json", "victoria_graph.json"))
         res["graph_map"] = load(rep.path("json", "victoria_graph.map.json"))
-        # C14's CPU ratio: the two estimators it compares, replayed again (the first
-        # repetition is the replay above).
+        # C14's CPU ratios: the estimators it compares, replayed again (the first repetition
+        # is the replay above).
         reps = [res["graph"]]
         for k in range(2, rep.size("vp_cpu_repeats") + 1):
             path = rep.path("json", "victoria_graph.cpu%d.json" % k)
             r.run("victoria", [r.app("ocslam-replay"), "-q", "-i", graph, "-r", ref, "-f",
-                               "oc-ukf,isam-like", "--json", path] + mp,
+                               "oc-ukf," + SMOOTHERS, "--json", path] + mp,
                   "victoria_graph.cpu%d.txt" % k)
             reps.append(load(path))
         res["graph_cpu_repeats"] = reps

@@ -6,11 +6,11 @@
 #include <cstdio>
 
 #include "ocslam/app/app_main.h"
-#include "ocslam/batch/map_reference.h"
 #include "ocslam/core/input_error.h"
 #include "ocslam/io/atomic_file.h"
 #include "ocslam/io/corner_log.h"
 #include "ocslam/io/g2o.h"
+#include "ocslam/io/map_reference.h"
 
 namespace ocslam::app {
 namespace {
@@ -19,7 +19,7 @@ namespace {
 /// (one POSE per step at the step's time, or more with --max-poses; every observed landmark).
 void useReference(const core::Recording& rec, const ConvertCommand& c, io::G2oWriteOptions* g2o) {
   io::registerInputPath(c.reference_path);
-  const batch::MapReference ref = batch::loadMapReference(c.reference_path);
+  const io::MapReference ref = io::loadMapReference(c.reference_path);
   const bool truncated = c.input.max_poses > 0;
   if (ref.poses.size() < rec.steps.size() || (!truncated && ref.poses.size() != rec.steps.size()))
     throw core::InputError(c.reference_path, 0,

@@ -13,9 +13,11 @@
 
 #include "ocslam/app/app_main.h"
 #include "ocslam/app/cli.h"
+#include "ocslam/app/flag_errors.h"
 #include "ocslam/batch/map_problem.h"
 #include "ocslam/io/atomic_file.h"
 #include "ocslam/io/mrclam.h"
+#include "ocslam/output/json_keys.h"
 
 namespace ocslam::app {
 namespace {
@@ -81,7 +83,11 @@ void applyMrclamNoise(const InputOptions& input, io::MrclamOptions* opt, MrclamS
     io::OdometryScale scale;
     scale.v_scale = opt->v_scale;
     scale.w_scale = opt->w_scale;
-    noise = io::fitMrclamNoise(input.path, input.robot, scale);
+    try {
+      noise = io::fitMrclamNoise(input.path, input.robot, scale);
+    } catch (const core::InputError& e) {
+      throw withHint(e, " (--mrclam-noise auto)");
+    }
     out->noise_source = "leave-one-out";
     opt->velocity_noise_density = noise.velocity_noise_density;
     opt->turn_rate_noise_density = noise.turn_rate_noise_density;
@@ -118,7 +124,7 @@ void applyMrclamNoise(const InputOptions& input, io::MrclamOptions* opt, MrclamS
 
 void addMrclamSettingsJson(const MrclamSettings& s, nlohmann::json* root) {
   if (!s.applied) return;
-  (*root)["robot"] = s.robot;  // with "input", what ocslam-table --compare pairs replays by
+  (*root)[output::keys::kRobot] = s.robot;  // with "input", what ocslam-table --compare pairs by
   nlohmann::json scale = {{"robot", s.robot},
                           {"v_scale", s.v_scale},
                           {"w_scale", s.w_scale},
@@ -166,8 +172,12 @@ void addMrclamOptions(Cli& cli, InputOptions* input) {
 }
 
 io::DatasetFormat inputFormat(const InputOptions& input) {
-  return input.format == "auto" ? io::detectDatasetFormat(input.path)
-                                : io::datasetFormatFromName(input.format);
+  if (input.format != "auto") return io::datasetFormatFromName(input.format);
+  try {
+    return io::detectDatasetFormat(input.path);
+  } catch (const io::UnknownFormatError& e) {
+    throw withHint(e, "; give --format");
+  }
 }
 
 io::Dataset loadInput(const InputOptions& input, io::DatasetFormat format,
@@ -189,7 +199,12 @@ io::Dataset loadInput(const InputOptions& input, io::DatasetFormat format,
     settings.robot = input.robot;
     opt.mrclam.known_subjects = parseSubjects(input.known_landmarks);
     if (input.odometry_scale == "auto") {
-      const io::OdometryScale fit = io::fitOdometryScale(input.path, input.robot);
+      io::OdometryScale fit;
+      try {
+        fit = io::fitOdometryScale(input.path, input.robot);
+      } catch (const core::InputError& e) {
+        throw withHint(e, " (--odometry-scale auto)");
+      }
       opt.mrclam.v_scale = fit.v_scale;
       opt.mrclam.w_scale = fit.w_scale;
       settings.odometry_scale_source = "leave-one-out";
@@ -213,7 +228,12 @@ io::Dataset loadInput(const InputOptions& input, io::DatasetFormat format,
     opt.victoria_raw.max_scans = input.max_poses;
     opt.mrclam.max_poses = input.max_poses;
   }
-  io::Dataset data = io::loadDataset(input.path, format, opt);
+  io::Dataset data;
+  try {
+    data = io::loadDataset(input.path, format, opt);
+  } catch (const io::KnownSubjectsError& e) {
+    throw withHint(e, "; see --known-landmarks");
+  }
   if (mrclam && !data.recording.hasTruth() && !data.recording.known.empty())
     spdlog::info(
         "no Vicon: START ({:.3f}, {:.3f}, {:.4f}) resected from the KNOWN landmarks' first "

@@ -9,10 +9,10 @@
 #include <sstream>
 
 #include "ocslam/app/app_main.h"
-#include "ocslam/batch/map_reference.h"
 #include "ocslam/eval/reference_error.h"
 #include "ocslam/io/atomic_file.h"
 #include "ocslam/output/map_files.h"
+#include "ocslam/output/map_reference_writer.h"
 #include "ocslam/output/replay_files.h"
 #include "ocslam/registry/estimator_registry.h"
 #include "ocslam/replay/map_initial_guess.h"
@@ -138,7 +138,7 @@ int runMap(MapCommand c) {
   }
   io::OutputBatch batch;  // the reference and the JSON appear together
   if (!c.out_path.empty())
-    batch::writeMapReference(
+    output::writeMapReference(
         result, c.out_path,
         truth_error ? output::referenceTruthErrorComment(*truth_error) : std::string());
   if (!c.json_path.empty()) {

@@ -61,7 +61,7 @@ int runMonteCarloStudy(MonteCarloCommand c) {
     try {
       shard = replay::parseShard(c.shard);
     } catch (const std::invalid_argument& e) {
-      throw UsageError(e.what());
+      throw UsageError(std::string("--shard: ") + e.what());
     }
     if (c.partial_path.empty()) throw UsageError("--shard needs --partial FILE");
   }

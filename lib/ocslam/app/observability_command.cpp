@@ -47,7 +47,7 @@ int runObservability(const ObservabilityCommand& c) {
     steps =
         replay::reportSteps(parseSteps(c.steps), c.every, static_cast<int>(rec.steps.size()) - 1);
   } catch (const std::invalid_argument& e) {
-    throw UsageError(e.what());
+    throw UsageError(std::string("--steps: ") + e.what());
   }
   std::printf("%-10s %8s %6s  %-44s %-12s %s\n", "estimator", "step", "null",
               "smallest relative singular values", "angle (rad)", "weakest-3 angle");

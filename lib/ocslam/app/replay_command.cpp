@@ -6,6 +6,7 @@
 #include <iostream>
 
 #include "ocslam/app/app_main.h"
+#include "ocslam/app/flag_errors.h"
 #include "ocslam/app/plot.h"
 #include "ocslam/io/atomic_file.h"
 #include "ocslam/output/replay_files.h"
@@ -13,6 +14,19 @@
 #include "ocslam/replay/evaluation.h"
 
 namespace ocslam::app {
+namespace {
+
+/// replay::selectReference, with the flag in front of what it refuses: the dataset's own GPS
+/// when it has none (--gps dataset, unless --reference takes precedence), else the scoring set
+/// (--landmarks). Those are the only values it refuses with std::invalid_argument.
+std::optional<eval::Reference> referenceOf(const io::Dataset& data,
+                                           const replay::ReferenceRequest& request) {
+  const bool own_gps = request.map_path.empty() && request.gps_path == "dataset";
+  return namingFlag(own_gps ? "--gps dataset" : "--landmarks",
+                    [&] { return replay::selectReference(data, request); });
+}
+
+}  // namespace
 
 int runReplay(ReplayCommand c) {
   if (c.estimator.health_interval < 0) throw UsageError("--health-interval must be >= 0");
@@ -24,11 +38,12 @@ int runReplay(ReplayCommand c) {
   MrclamSettings mrclam;
   const io::Dataset data = loadInput(c.input, fmt, &mrclam);
   const core::Recording& rec = data.recording;
-  const std::optional<eval::Reference> reference = replay::selectReference(data, c.reference);
+  const std::optional<eval::Reference> reference = referenceOf(data, c.reference);
   const eval::Reference* ref = reference ? &*reference : nullptr;
 
   const auto names = registry::parseEstimatorList(c.filters, rec.hasTruth());
-  const eval::AlignmentMode align = eval::parseAlignmentMode(c.align);
+  const eval::AlignmentMode align =
+      namingFlag("--align", [&] { return eval::parseAlignmentMode(c.align); });
   if (align == eval::AlignmentMode::kFirstPose && ref && !ref->has_heading)
     throw UsageError("--align first-pose needs a reference with headings (not GPS)");
   if (!c.plot_dir.empty()) {
@@ -47,9 +62,13 @@ int runReplay(ReplayCommand c) {
   std::vector<replay::EstimatorRun> runs;
   for (const std::string& name : names) {
     spdlog::info("running {} ...", name);
-    runs.push_back(replay::runAndScore(rec, name, c.estimator, ref, -1, nullptr, align));
+    replay::EvaluationOptions evaluation;
+    evaluation.estimator = c.estimator;
+    evaluation.reference = ref;
+    evaluation.align = align;
+    runs.push_back(replay::runAndScore(rec, name, evaluation));
     reports.push_back(runs.back().report);
-    for (const auto& [key, value] : runs.back().report.work_counters)
+    for (const auto& [key, value] : output::workCounters(runs.back().report.work))
       spdlog::debug("{}: {} = {}", name, key, value);
   }
   std::string title = "Replay of " + c.input.path;

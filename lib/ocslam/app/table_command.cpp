@@ -9,6 +9,7 @@
 
 #include "ocslam/app/app_main.h"
 #include "ocslam/app/plot.h"
+#include "ocslam/core/input_error.h"
 #include "ocslam/io/atomic_file.h"
 #include "ocslam/io/json_file.h"
 #include "ocslam/output/json_keys.h"
@@ -21,6 +22,20 @@
 
 namespace ocslam::app {
 namespace {
+
+/// The result files (path, JSON). A partial among them is refused here, where the flag that
+/// merges partials can be named (the readers of output/ refuse it too, in their own terms).
+std::vector<std::pair<std::string, nlohmann::json>> loadResults(
+    const std::vector<std::string>& inputs) {
+  std::vector<std::pair<std::string, nlohmann::json>> results;
+  for (const std::string& in : inputs) {
+    results.emplace_back(in, io::loadJsonFile(in));
+    if (output::isPartialResult(results.back().second))
+      throw core::InputError(in, 0,
+                             "expected a result, not a partial (merge partials with --merge)");
+  }
+  return results;
+}
 
 int merge(TableCommand& c) {
   if (!c.out_path.empty() || c.table_format_given)
@@ -79,8 +94,7 @@ int compare(const TableCommand& c) {
   const std::string b = comma == std::string::npos ? "" : c.compare.substr(comma + 1);
   if (a.empty() || b.empty() || b.find(',') != std::string::npos || a == b)
     throw UsageError("--compare must be two different estimators A,B (e.g. std-ekf,oc-ukf)");
-  std::vector<std::pair<std::string, nlohmann::json>> results;
-  for (const std::string& in : c.inputs) results.emplace_back(in, io::loadJsonFile(in));
+  const std::vector<std::pair<std::string, nlohmann::json>> results = loadResults(c.inputs);
   const std::vector<std::string> metrics =
       c.metrics.empty() ? std::vector<std::string>{output::keys::kPositionRmse} : c.metrics;
   std::vector<nlohmann::json> records;
@@ -129,9 +143,7 @@ std::string formatResultTable(const std::vector<std::string>& inputs, const std:
   const bool md = format == "md" || format == "markdown";
   if (!md && format != "csv" && format != "latex" && format != "json")
     throw UsageError("--table-format must be md, csv, latex or json");
-  std::vector<std::pair<std::string, nlohmann::json>> results;
-  for (const std::string& in : inputs) results.emplace_back(in, io::loadJsonFile(in));
-  const output::ResultTable table = output::aggregateResults(results);
+  const output::ResultTable table = output::aggregateResults(loadResults(inputs));
   return md                  ? output::formatMarkdown(table)
          : format == "csv"   ? output::formatCsv(table)
          : format == "latex" ? output::formatLatex(table)

@@ -17,6 +17,7 @@
 #include "ocslam/core/motion_model.h"
 #include "ocslam/core/pose2.h"
 #include "ocslam/core/recording.h"
+#include "ocslam/core/se2.h"
 #include "ocslam/models/range_bearing_model.h"
 
 namespace ocslam::batch {
@@ -43,13 +44,11 @@ struct PlanarPosePlusMinus {
 };
 using PlanarPoseManifold = ceres::AutoDiffManifold<PlanarPosePlusMinus, 3, 3>;
 
-/// C(phi)^T v for jets: the global vector v expressed in the frame with heading phi.
+/// The pose x = [x, y, phi] (a parameter block) as the transform T_G_R from its robot frame to
+/// the global frame.
 template <typename T>
-Eigen::Matrix<T, 2, 1> toBodyFrame(const T& phi, const Eigen::Matrix<T, 2, 1>& v) {
-  using std::cos;
-  using std::sin;
-  const T c = cos(phi), s = sin(phi);
-  return Eigen::Matrix<T, 2, 1>(c * v(0) + s * v(1), -s * v(0) + c * v(1));
+core::Se2<T> globalFromRobot(const T* x) {
+  return core::Se2<T>(x[2], Eigen::Matrix<T, 2, 1>(x[0], x[1]));
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -76,8 +75,9 @@ struct OdometryFactor {
 
   template <typename T>
   bool operator()(const T* x_i, const T* x_j, T* residual) const {
-    const Eigen::Matrix<T, 2, 1> dp(x_j[0] - x_i[0], x_j[1] - x_i[1]);
-    const Eigen::Matrix<T, 2, 1> d_hat = toBodyFrame(x_i[2], dp);
+    // Pose j's position in pose i's frame: T_G_i^-1 p_j = C(phi_i)^T (p_j - p_i).
+    const Eigen::Matrix<T, 2, 1> d_hat =
+        globalFromRobot(x_i).inverseTimes(Eigen::Matrix<T, 2, 1>(x_j[0], x_j[1]));
     Eigen::Matrix<T, 3, 1> e;
     e << d_hat(0) - T(d_(0)), d_hat(1) - T(d_(1)), core::wrapAngle(x_j[2] - x_i[2] - T(dphi_));
     const Eigen::Matrix<T, 3, 1> e_eig = V_.transpose().cast<T>() * e;
@@ -104,8 +104,8 @@ struct RangeBearingFactor {
   bool operator()(const T* x_R, const T* p_L, T* residual) const {
     using std::atan2;
     using std::sqrt;
-    const Eigen::Matrix<T, 2, 1> r =
-        toBodyFrame(x_R[2], Eigen::Matrix<T, 2, 1>(p_L[0] - x_R[0], p_L[1] - x_R[1]));
+    const Eigen::Matrix<T, 2, 1> r =  // T_G_R^-1 p_L
+        globalFromRobot(x_R).inverseTimes(Eigen::Matrix<T, 2, 1>(p_L[0], p_L[1]));
     Eigen::Matrix<T, 2, 1> e;
     e << sqrt(r.squaredNorm()) - T(z_(0)), core::wrapAngle(atan2(r(1), r(0)) - T(z_(1)));
     Eigen::Map<Eigen::Matrix<T, 2, 1>> out(residual);
@@ -124,8 +124,8 @@ struct CartesianFactor {
 
   template <typename T>
   bool operator()(const T* x_R, const T* p_L, T* residual) const {
-    const Eigen::Matrix<T, 2, 1> r =
-        toBodyFrame(x_R[2], Eigen::Matrix<T, 2, 1>(p_L[0] - x_R[0], p_L[1] - x_R[1]));
+    const Eigen::Matrix<T, 2, 1> r =  // T_G_R^-1 p_L
+        globalFromRobot(x_R).inverseTimes(Eigen::Matrix<T, 2, 1>(p_L[0], p_L[1]));
     Eigen::Map<Eigen::Matrix<T, 2, 1>> out(residual);
     out = W_.cast<T>() * (r - z_.cast<T>());
     return true;

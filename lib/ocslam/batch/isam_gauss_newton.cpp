@@ -21,7 +21,7 @@ IsamGaussNewton::IsamGaussNewton(IsamGraph* graph, const IsamLikeOptions& option
                                  IsamLikeCounters* counters)
     : g_(*graph), options_(options), counters_(*counters) {}
 
-IsamSolveOutcome IsamGaussNewton::solve() {
+void IsamGaussNewton::prepare() {
   // 1. The ordering: older poses, the newest pose, the landmarks (batch/isam_ordering.h).
   ordering_ = reorder(&g_);
   rows_ = 0;
@@ -31,9 +31,23 @@ IsamSolveOutcome IsamGaussNewton::solve() {
   setPattern();
   b_.resize(rows_);
   J_.resize(rows_, ordering_.columns);
+  g_.stiff_sigma = options_.lateral_sigma;
+}
+
+IsamSolveOutcome IsamGaussNewton::singleStep() {
+  prepare();
+  // One factorisation at the current estimate (lin := estimate, delta := the step), kept as R.
+  double cost = 0.0;
+  if (!factorAndSolve(&cost) || !keepFactor()) return IsamSolveOutcome::kFailed;
+  ++counters_.gauss_newton_iterations;
+  g_.applyDeltaAll();
+  return IsamSolveOutcome::kConverged;
+}
+
+IsamSolveOutcome IsamGaussNewton::solve() {
+  prepare();
   // 3. Gauss-Newton from the current estimate.
   const std::vector<double> before = g_.storage;
-  g_.stiff_sigma = options_.lateral_sigma;
   if (iterate()) {
     g_.applyDeltaAll();
     return IsamSolveOutcome::kConverged;

@@ -7,7 +7,7 @@
 // chord iteration with the last factor; halved steps where the cost rises; stop rules
 // batch/isam_stop_rules.h; Ceres (batch/isam_ceres_fallback.h) if that fails. The factor kept
 // in R is that of the last factorisation, with R's solution set to the final estimate.
-// Internal to batch/isam_like*.cpp.
+// Internal to batch/isam_like*.cpp and batch/isam16.cpp.
 
 #include <Eigen/SparseCore>
 #include <vector>
@@ -34,8 +34,16 @@ class IsamGaussNewton {
   /// Reorders, iterates, keeps the factor; on kConverged and kUnconverged every variable holds
   /// the final estimate (lin [+] delta).
   IsamSolveOutcome solve();
+  /// Reorders and takes exactly one Gauss-Newton step from the current estimate, as iSAM 1.6's
+  /// batch step (batch/isam16.h): every factor linearised at the current estimate, which becomes
+  /// R's linearisation point, one factorisation (the options' IsamFactorization), the step kept
+  /// as R's solution and applied (every variable at lin [+] delta). kFailed if the step or the
+  /// factor is not finite (nothing else is returned).
+  IsamSolveOutcome singleStep();
 
  private:
+  /// Ordering, the rows, the normal equations' pattern (and CHOLMOD's analysis), the stiff sigma.
+  void prepare();
   /// The normal equations' pattern (the gradient of every iteration) and, for the Cholesky,
   /// CHOLMOD's symbolic analysis, once per ordering.
   void setPattern();

@@ -74,6 +74,11 @@ std::unique_ptr<ceres::CostFunction> IsamGraph::startPrior(const core::Recording
       recording.start, sqrtInformation<3>(Eigen::Matrix3d(recording.start_cov), "START")));
 }
 
+std::unique_ptr<ceres::CostFunction> IsamGraph::startPrior(const core::Pose2& x0,
+                                                           const Eigen::Matrix3d& W) const {
+  return std::make_unique<ceres::AutoDiffCostFunction<StartPrior, 3, 3>>(new StartPrior(x0, W));
+}
+
 std::unique_ptr<ceres::CostFunction> IsamGraph::odometry(const core::MotionModel& motion,
                                                          const ControlVec& o, const ControlCov& Q,
                                                          double dt, double lateral_sigma,
@@ -114,7 +119,18 @@ int IsamGraph::addFactor(std::unique_ptr<ceres::CostFunction> cost, int a, int b
 }
 
 bool IsamGraph::linearize(const ceres::CostFunction* cost, int a, int b, Linearization* out) {
-  const double* params[2] = {value(a), b < 0 ? nullptr : value(b)};
+  return evaluate(cost, a, b, storage, out);
+}
+
+bool IsamGraph::linearizeAtLinearizationPoint(const ceres::CostFunction* cost, int a, int b,
+                                              Linearization* out) {
+  return evaluate(cost, a, b, lin, out);
+}
+
+bool IsamGraph::evaluate(const ceres::CostFunction* cost, int a, int b,
+                         const std::vector<double>& at, Linearization* out) const {
+  const double* params[2] = {at.data() + vars[a].offset,
+                             b < 0 ? nullptr : at.data() + vars[b].offset};
   double* jac[2] = {out->J[0].data(), out->J[1].data()};
   if (!cost->Evaluate(params, out->r.data(), jac)) return false;
   const int rows = cost->num_residuals();
@@ -130,7 +146,13 @@ bool IsamGraph::linearize(const Factor& f, Linearization* out) {
   return linearize(f.cost, f.vars[0], f.nvars > 1 ? f.vars[1] : -1, out);
 }
 
-void IsamGraph::eliminate(const Factor& f, const Linearization& l) {
+void IsamGraph::eliminate(const Factor& f, const Linearization& l) { eliminateRows(f, l, true); }
+
+void IsamGraph::eliminateAtLinearizationPoint(const Factor& f, const Linearization& l) {
+  eliminateRows(f, l, false);
+}
+
+void IsamGraph::eliminateRows(const Factor& f, const Linearization& l, bool at_estimate) {
   int cols[6];
   double vals[6];
   for (int i = 0; i < f.rows; ++i) {
@@ -143,7 +165,7 @@ void IsamGraph::eliminate(const Factor& f, const Linearization& l) {
         const double Jv = l.J[k][i * var.dim + c];
         cols[count] = var.col + c;
         vals[count++] = Jv;
-        rhs += Jv * delta(var.col + c);
+        if (at_estimate) rhs += Jv * delta(var.col + c);
       }
     }
     R.addRow(cols, vals, count, rhs);

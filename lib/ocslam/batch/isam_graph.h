@@ -4,7 +4,7 @@
 // factors (batch/factors.h, the batch MAP problem's own, mirrored in a ceres::Problem for the
 // fallback), their linearisation at the current estimate, and the square-root information
 // factor R (batch/sparse_sqrt_information.h) that the linearised rows are eliminated into.
-// Internal to batch/isam_like*.cpp: Ceres is only forward-declared here.
+// Internal to batch/isam_like*.cpp and batch/isam16.cpp: Ceres is only forward-declared here.
 
 #include <Eigen/Core>
 #include <array>
@@ -67,6 +67,10 @@ struct IsamGraph {
   // The factors (batch/factors.h), made but not yet in the graph: linearise them, then addFactor.
   /// START's prior (batch MAP's Gauge::kAuto when START is not tiny).
   std::unique_ptr<ceres::CostFunction> startPrior(const core::Recording& recording) const;
+  /// A prior on pose 0 at x0 with square-root information W (upper triangular, W^T W the
+  /// information): iSAM 1.6's loader's, W = 100 I (batch/isam16.h).
+  std::unique_ptr<ceres::CostFunction> startPrior(const core::Pose2& x0,
+                                                  const Eigen::Matrix3d& W) const;
   /// The odometry factor of a propagation (throws with `what` if its covariance is not finite);
   /// notes in any_degenerate whether it has a stiff direction.
   std::unique_ptr<ceres::CostFunction> odometry(const core::MotionModel& motion,
@@ -87,10 +91,17 @@ struct IsamGraph {
   bool linearize(const ceres::CostFunction* cost, int a, int b, Linearization* out);
   /// The same for factor f of the graph.
   bool linearize(const Factor& f, Linearization* out);
+  /// Residual and Jacobians of `cost` on (a, b) at R's linearisation point `lin` (not the
+  /// estimate): iSAM 1.6's rows between batch steps (batch/isam16.h). False if not finite.
+  bool linearizeAtLinearizationPoint(const ceres::CostFunction* cost, int a, int b,
+                                     Linearization* out);
 
   /// Eliminates factor f's rows, linearised by `l` at the current estimate, into R:
   /// J (delta - delta_hat) = -r, i.e. J delta = -r + J delta_hat (delta_hat: current solution).
   void eliminate(const Factor& f, const Linearization& l);
+  /// Eliminates factor f's rows, linearised by `l` at the linearisation point `lin`
+  /// (linearizeAtLinearizationPoint), into R: J delta = -r, whatever the current solution.
+  void eliminateAtLinearizationPoint(const Factor& f, const Linearization& l);
 
   /// Variable v takes the estimate x (the state's, which the Kalman form of the same rows keeps
   /// equal to R's solution): storage = x, delta = x [-] lin, so that the next row is
@@ -104,6 +115,12 @@ struct IsamGraph {
   void interpolate(const std::vector<double>& from, const std::vector<double>& to, double alpha);
   /// 0.5 |r|^2 over every factor at the current estimate.
   double cost();
+  /// linearize() at the values `at` (storage: the estimate; lin: R's linearisation point).
+  bool evaluate(const ceres::CostFunction* cost, int a, int b, const std::vector<double>& at,
+                Linearization* out) const;
+  /// eliminate() (at_estimate: relative to the current solution delta) or
+  /// eliminateAtLinearizationPoint() (J delta = -r).
+  void eliminateRows(const Factor& f, const Linearization& l, bool at_estimate);
 
   // Declared before the problem: the problem refers to it and is destroyed first.
   std::unique_ptr<ceres::Manifold> manifold;

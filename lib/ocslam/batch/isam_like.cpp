@@ -277,6 +277,13 @@ std::vector<std::pair<std::string, double>> IsamLike::workCounters() const {
           {"covariance_cpu_s", c.covariance_cpu_s}};
 }
 
+std::optional<estimators::CpuSplit> IsamLike::cpuSplit() const {
+  estimators::CpuSplit split;
+  split.batch_s = isam_counters_.batch_cpu_s;
+  split.covariance_s = isam_counters_.covariance_cpu_s;
+  return split;
+}
+
 Eigen::Matrix3d IsamLike::newestPoseMarginalFromFactor() const {
   const IsamGraph& g = *graph_;
   if (g.vars[g.pose_var.back()].col < 0) return Eigen::Matrix3d::Zero();  // pose 0 held

@@ -38,6 +38,7 @@
 #include <Eigen/Core>
 #include <map>
 #include <memory>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -63,6 +64,9 @@ class IsamLike final : public estimators::Estimator {
   const IsamLikeCounters& isamCounters() const { return isam_counters_; }
   /// IsamLikeCounters as the replay reports them (JSON `counters`, -v).
   std::vector<std::pair<std::string, double>> workCounters() const override;
+  /// Its batch steps' and covariance recoveries' CPU time (IsamLikeCounters::batch_cpu_s,
+  /// covariance_cpu_s): the parts of its work it times itself.
+  std::optional<estimators::CpuSplit> cpuSplit() const override;
   /// The newest pose's 3 x 3 marginal recovered from R (from its columns on, which only the
   /// landmarks initialised since follow; batch/covariance_recovery.h). Equals state().robotCov() to
   /// rounding at every step.

@@ -1,6 +1,9 @@
 #include "ocslam/batch/isam_marginal_update.h"
 
 #include <Eigen/LU>
+#include <vector>
+
+#include "ocslam/batch/covariance_recovery.h"
 
 namespace ocslam::batch {
 
@@ -78,6 +81,32 @@ void newLandmarkMarginal(const SlamState& state, const IsamGraph::Linearization&
                             Hinv.transpose();
   *A_x = -Hinv * HR;
   *P_LL = 0.5 * (P + P.transpose());
+}
+
+bool recoverStateMarginal(const IsamGraph& graph, SlamState* state) {
+  const IsamGraph& g = graph;
+  if (g.R.tailSize() == 0) return true;
+  std::vector<int> columns;
+  const Eigen::MatrixXd S = recoverTrailingCovariance(g.R, g.R.tailStart(), &columns);
+  if (!S.allFinite()) return false;
+  // 1. The state index of every tail column (by its id).
+  std::vector<int> index_of(g.R.size(), -1);
+  const IsamGraph::Var& newest = g.vars[g.pose_var.back()];
+  if (newest.col >= 0)
+    for (int c = 0; c < 3; ++c) index_of[newest.col + c] = c;
+  for (int s = 0; s < state->landmarkCount(); ++s) {
+    const int col = g.vars[g.landmark_var[s]].col;
+    for (int c = 0; c < 2; ++c) index_of[col + c] = SlamState::index(s) + c;
+  }
+  // 2. The marginal's entries at those indices.
+  std::vector<int> index(S.rows(), -1);
+  for (int i = 0; i < S.rows(); ++i) index[i] = index_of[columns[i]];
+  auto P = state->cov();
+  for (int i = 0; i < S.rows(); ++i)
+    for (int j = 0; j < S.cols(); ++j)
+      if (index[i] >= 0 && index[j] >= 0) P(index[i], index[j]) = S(i, j);
+  state->symmetrize();
+  return true;
 }
 
 }  // namespace ocslam::batch

@@ -3,8 +3,9 @@
 // (isam-like)", "Covariances"): between batch steps the state's joint marginal of [newest pose;
 // landmarks] is updated by the same whitened rows that enter R (unit noise), so that it equals
 // the marginal of the current R: (32)-(33) for an odometry row, the terms of (21)-(24) for a
-// measurement or KNOWN prior row, (49)-(51) for a new landmark's row.
-// Internal to batch/isam_like*.cpp.
+// measurement or KNOWN prior row, (49)-(51) for a new landmark's row; after a batch step the
+// marginal is recovered from R itself.
+// Internal to batch/isam_like*.cpp and batch/isam16.cpp.
 
 #include <Eigen/Core>
 
@@ -37,5 +38,11 @@ MeasCov priorInnovation(const estimators::SlamState& state, int slot,
 /// A_x = -H_L^-1 H_R, P_LL = H_L^-1 (H_R P_RR H_R^T + I) H_L^-T (symmetrised).
 void newLandmarkMarginal(const estimators::SlamState& state, const IsamGraph::Linearization& l,
                          Eigen::Matrix<double, 2, 3>* A_x, Eigen::Matrix2d* P_LL);
+
+/// The joint marginal of [newest pose; landmarks] recovered from R's tail after a batch step
+/// (batch/covariance_recovery.h: the tail is exactly those columns then) into `state`'s
+/// covariance, each column at its state index. False (the covariance left as it was) if the
+/// recovered marginal is not finite.
+bool recoverStateMarginal(const IsamGraph& graph, estimators::SlamState* state);
 
 }  // namespace ocslam::batch

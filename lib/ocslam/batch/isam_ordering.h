@@ -3,7 +3,7 @@
 // "Incremental smoothing (isam-like)", "Batch step: the ordering"): iSAM's COLAMD on the
 // variable blocks with the newest pose and the landmarks last, here CCOLAMD (SuiteSparse) over
 // the factor-by-variable block pattern with three constraint sets.
-// Internal to batch/isam_like*.cpp.
+// Internal to batch/isam_like*.cpp and batch/isam16.cpp.
 
 #include <vector>
 

@@ -481,16 +481,20 @@ void SqrtInformation::solveChainRow(int p, const double* rhs, double* x) const {
   x[chain_id_[p]] = s / r[k];
 }
 
-void SqrtInformation::backSubstitute(const double* rhs, double* x, bool all) const {
+void SqrtInformation::backSubstituteTrailing(int p0, int q0, const double* rhs, double* x) const {
   double* xb = xb_.data();
-  for (int q = nb_ - 1; q >= 0; --q) {
+  for (int q = nb_ - 1; q >= q0; --q) {
     const double* r = blockRow(q);
     double s = rhs[block_id_[q]];
     for (int j = q + 1; j < nb_; ++j) s -= r[j] * xb[j];
     xb[q] = s / r[q];
     x[block_id_[q]] = xb[q];
   }
-  for (int p = nc_ - 1; p >= 0; --p) solveChainRow(p, rhs, x);
+  for (int p = nc_ - 1; p >= p0; --p) solveChainRow(p, rhs, x);
+}
+
+void SqrtInformation::backSubstitute(const double* rhs, double* x, bool all) const {
+  backSubstituteTrailing(0, 0, rhs, x);
   if (!all) return;
   for (int i = tail_start_ - 1; i >= 0; --i) {
     double s = rhs[i], diag = 0.0;
@@ -516,6 +520,22 @@ void SqrtInformation::solveNewestGroup(Eigen::VectorXd* delta) const {
   for (int q = 0; q < nb_; ++q) xb_[q] = x[block_id_[q]];
   const Group& g = groups_.back();
   for (int p = g.first + g.dim - 1; p >= g.first; --p) solveChainRow(p, d_.data(), x);
+}
+
+void SqrtInformation::solveTrailing(int first, Eigen::VectorXd* delta) const {
+  if (first < tail_start_ || first >= n_)
+    throw std::logic_error("SqrtInformation::solveTrailing: column not in the tail");
+  const int w = where_[first];
+  int p0 = nc_, q0 = 0;
+  if (w >= 0) {
+    q0 = w;
+  } else {
+    p0 = -w - 1;
+    if (groups_[groupOf(p0)].first != p0)
+      throw std::logic_error("SqrtInformation::solveTrailing: not a chain group's first column");
+  }
+  if (delta->size() < n_) delta->conservativeResize(n_);
+  backSubstituteTrailing(p0, q0, d_.data(), delta->data());
 }
 
 void SqrtInformation::solveAll(Eigen::VectorXd* delta) const {

@@ -75,6 +75,11 @@ class SqrtInformation {
   /// `delta` as it stands (the newest pose after a propagation: the block rows are not changed
   /// by the odometry row, so their solution is the one already known).
   void solveNewestGroup(Eigen::VectorXd* delta) const;
+  /// Back substitution of the rows from column `first` to the end of the elimination order
+  /// (`first` as for trailingFactor: a chain group's first column or a block column); the rest
+  /// of `delta` is left as it is. From the newest pose's group: the newest pose and the block,
+  /// what iSAM 1.6's estimator reports at every step (batch/isam16.h).
+  void solveTrailing(int first, Eigen::VectorXd* delta) const;
   /// Back substitution over the whole factor (head rows use the tail's solution).
   void solveAll(Eigen::VectorXd* delta) const;
   /// x = (R^T R)^-1 g: forward substitution with R^T, then back substitution with R (x sized to
@@ -117,6 +122,9 @@ class SqrtInformation {
   void growD(int n);
   /// R x = rhs by back substitution over the tail (by id), then the head if `all`.
   void backSubstitute(const double* rhs, double* x, bool all) const;
+  /// The same over the block's positions from q0 and the chain's from p0 only (the rows from a
+  /// trailing column on: solveTrailing; 0, 0 for the whole tail).
+  void backSubstituteTrailing(int p0, int q0, const double* rhs, double* x) const;
   /// x of chain row p's column from rhs, the later chain columns' x and the block's solution
   /// by position in xb_.
   void solveChainRow(int p, const double* rhs, double* x) const;

@@ -7,7 +7,8 @@ namespace ocslam::core {
 double threadCpuSeconds() {
   timespec ts{};
   clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
-  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+  constexpr double kSecondsPerNanosecond = 1e-9;
+  return static_cast<double>(ts.tv_sec) + kSecondsPerNanosecond * static_cast<double>(ts.tv_nsec);
 }
 
 }  // namespace ocslam::core

@@ -12,7 +12,8 @@ void retainFreedMemory() {
 #if defined(__GLIBC__)
   // Fixed thresholds also switch off glibc's dynamic adjustment of both. 32 MiB is the largest
   // mmap threshold mallopt accepts on 64-bit glibc (larger blocks are still mapped).
-  mallopt(M_MMAP_THRESHOLD, 32 << 20);
+  constexpr int kLargestMmapThresholdBytes = 32 << 20;  // 32 MiB
+  mallopt(M_MMAP_THRESHOLD, kLargestMmapThresholdBytes);
   mallopt(M_TRIM_THRESHOLD, -1);  // -1: the heap's top is never given back
 #endif
 }

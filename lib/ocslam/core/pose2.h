@@ -8,7 +8,9 @@
 
 namespace ocslam::core {
 
-using Pose2 = Eigen::Vector3d;  ///< [x, y, phi] of the robot in the global frame
+/// [x, y, phi] of the robot in the global frame: the filters' state vector form. As a rigid
+/// motion it is T_G_R, robot-frame coordinates into global ones (core::Se2d::fromPose, se2.h).
+using Pose2 = Eigen::Vector3d;
 
 /// C(phi): rotation from the robot frame to the global frame.
 inline Eigen::Matrix2d rotation(double phi) {

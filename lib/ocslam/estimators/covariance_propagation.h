@@ -1,7 +1,7 @@
 #pragma once
 // The robot block of a propagated covariance (33): P_RR <- Phi_R P_RR Phi_R^T + G_R Q G_R^T,
 // written once for every EKF-style propagation (the EKF variants, the smoother's incremental
-// step, the delayed initialiser's dead reckoning, the replay's prediction for the association).
+// step, the delayed initialiser's dead reckoning, Estimator::predictNextFrame for the association).
 //
 // A template over the operands' own Eigen types: each caller's products are evaluated exactly
 // as the expression written at its site would be (fixed-size 3 x 3 operands stay fixed-size,

@@ -8,6 +8,7 @@
 #include <stdexcept>
 
 #include "ocslam/core/chi_square.h"
+#include "ocslam/estimators/covariance_propagation.h"
 #include "ocslam/models/range_bearing_model.h"
 
 namespace ocslam::estimators {
@@ -117,6 +118,19 @@ const core::Observation* Estimator::initializingObservation(const core::Observat
   if (delayed_.offer(obs, &synthetic_)) return &synthetic_;
   ++counters_.deferred;
   return nullptr;
+}
+
+FramePrediction Estimator::predictNextFrame(const ControlVec& o, const ControlCov& Q,
+                                            double dt) const {
+  FramePrediction next;
+  next.landmarks = &state_;
+  RobotPrediction& robot = next.robot;
+  const core::Pose2 x = state_.robot();
+  robot.x = motion_->propagate(x, o, dt);
+  robot.Phi = core::MotionModel::robotJacobian(x.head<2>(), robot.x.head<2>());
+  const ControlJac G = motion_->noiseJacobian(x(2), o, dt);
+  robot.P_RR = propagateRobotCovariance(robot.Phi, state_.robotCov(), G, Q);  // (33)
+  return next;
 }
 
 void Estimator::advanceDelayedInitialization(const ControlVec& o, const ControlCov& Q, double dt) {

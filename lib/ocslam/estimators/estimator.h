@@ -7,12 +7,14 @@
 #include <Eigen/Core>
 #include <cstdint>
 #include <map>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
 
 #include "ocslam/core/recording.h"
 #include "ocslam/estimators/delayed_initializer.h"
+#include "ocslam/estimators/frame_prediction.h"
 #include "ocslam/estimators/slam_state.h"
 
 namespace ocslam::estimators {
@@ -59,6 +61,15 @@ struct EstimatorCounters {
   std::int64_t deferred = 0;          ///< bearings buffered for a delayed initialisation
 };
 
+/// The parts of its CPU time an estimator times itself, in thread CPU seconds
+/// (core::threadCpuSeconds), for the split the replay reports (docs/performance.md): the
+/// incremental smoother's batch steps and covariance recoveries. What is left of the
+/// estimator's time after these (and the association's) is its incremental work.
+struct CpuSplit {
+  double batch_s = 0.0;       ///< batch steps: relinearise, reorder, refactorise, iterate
+  double covariance_s = 0.0;  ///< covariance recoveries after the batch steps
+};
+
 class Estimator {
  public:
   explicit Estimator(EstimatorOptions options) : options_(options) {}
@@ -80,6 +91,13 @@ class Estimator {
   /// propagation consumes them, and one that was not preceded by a call sees no ids. A no-op
   /// unless readsUpcomingLandmarkIds().
   virtual void setUpcomingLandmarkIds(const std::vector<int>& /*ids*/) {}
+  /// The state at the next pose as the association of its frame reads it, predicted before
+  /// propagate(o, Q, dt) (docs/association.md, "In the replay engine"): what the next ids are
+  /// guessed against. The default is one EKF propagation of the current robot block, Phi_R and
+  /// G_R at the current estimate ((32)-(33), estimators/covariance_propagation.h), with the
+  /// landmarks as they are. Changes nothing.
+  virtual FramePrediction predictNextFrame(const ControlVec& o, const ControlCov& Q,
+                                           double dt) const;
   /// Propagates from pose k to k+1 with control o (covariance Q) held for dt.
   virtual void propagate(const ControlVec& o, const ControlCov& Q, double dt) = 0;
   /// Initialises (first sight) or updates with one observation at the current pose.
@@ -93,6 +111,9 @@ class Estimator {
   /// incremental smoother's batch steps, CPU split, ...): the replay copies them into its JSON
   /// (`counters`) and prints them with -v. Empty for the filters.
   virtual std::vector<std::pair<std::string, double>> workCounters() const { return {}; }
+  /// The parts of its CPU time the estimator timed itself, for an estimator that times any
+  /// (the incremental smoother); std::nullopt for the filters.
+  virtual std::optional<CpuSplit> cpuSplit() const { return std::nullopt; }
   const std::vector<JacobianRecord>& jacobianLog() const { return jacobian_log_; }
   const EstimatorOptions& options() const { return options_; }
 

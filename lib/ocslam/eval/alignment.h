@@ -6,8 +6,10 @@
 // reference's (least squares over every scored step, without scale); `first-pose` the one that
 // maps the first scored estimated pose onto the reference's.
 //
-// The scorer applies it to the reference instead (its inverse): errors, RMSEs and NEES are the
-// same as for the moved estimate with its covariance rotated, and the estimator is untouched.
+// The fit is T_ref_est (estimate-frame coordinates into the reference frame; core/se2.h). The
+// scorer moves the reference into the estimate's frame instead, by T_est_ref = T_ref_est^-1:
+// errors, RMSEs and NEES are the same as for the moved estimate with its covariance rotated,
+// and the estimator is untouched.
 
 #include <Eigen/Core>
 #include <optional>
@@ -15,6 +17,7 @@
 #include <vector>
 
 #include "ocslam/core/pose2.h"
+#include "ocslam/core/se2.h"
 #include "ocslam/eval/reference.h"
 
 namespace ocslam::eval {
@@ -25,32 +28,19 @@ enum class AlignmentMode { kNone, kSe2, kFirstPose };
 AlignmentMode parseAlignmentMode(const std::string& name);
 const char* alignmentModeName(AlignmentMode mode);
 
-/// A rigid motion of the plane: p -> R(theta) p + t, heading -> heading + theta.
-struct Se2Transform {
-  double theta = 0.0;
-  Eigen::Vector2d t = Eigen::Vector2d::Zero();
+/// T_ref_est mapping the pose `est` onto `ref`: the rotation wrap(phi_ref - phi_est), the
+/// translation p_ref - R p_est.
+core::Se2d fitFirstPose(const core::Pose2& est, const core::Pose2& ref);
 
-  Eigen::Vector2d apply(const Eigen::Vector2d& p) const;
-  core::Pose2 apply(const core::Pose2& x) const;
-  Se2Transform inverse() const;
-};
+/// T_ref_est aligning `trajectory` (one estimated pose per step) to `reference` over its valid
+/// steps: kSe2 the core::fitSe2 of the estimated positions onto the reference's, kFirstPose
+/// fitFirstPose at the first valid step; std::nullopt for kNone or when no step is valid.
+std::optional<core::Se2d> fitAlignment(AlignmentMode mode,
+                                       const std::vector<core::Pose2>& trajectory,
+                                       const Reference& reference);
 
-/// The rotation and translation minimising sum |R est_i + t - ref_i|^2 (closed form: the
-/// centroids and the angle of the 2x2 cross-covariance). Needs at least two distinct points;
-/// with fewer, the identity.
-Se2Transform fitSe2(const std::vector<Eigen::Vector2d>& est,
-                    const std::vector<Eigen::Vector2d>& ref);
-
-/// The motion that maps the pose `est` onto `ref`.
-Se2Transform fitFirstPose(const core::Pose2& est, const core::Pose2& ref);
-
-/// The transform that aligns `trajectory` (one estimated pose per step) to `reference` over its
-/// valid steps; std::nullopt for kNone or when no step is valid.
-std::optional<Se2Transform> fitAlignment(AlignmentMode mode,
-                                         const std::vector<core::Pose2>& trajectory,
-                                         const Reference& reference);
-
-/// The reference moved by `transform` (poses, headings, landmarks).
-Reference transformed(const Reference& reference, const Se2Transform& transform);
+/// The reference expressed in another frame F: every pose (position and heading) and landmark
+/// mapped by T_F_ref.
+Reference transformed(const Reference& reference, const core::Se2d& T_F_ref);
 
 }  // namespace ocslam::eval

@@ -9,7 +9,7 @@
 
 #include "ocslam/core/pose2.h"
 #include "ocslam/core/recording.h"
-#include "ocslam/eval/alignment.h"
+#include "ocslam/core/se2.h"
 
 namespace ocslam::eval {
 
@@ -18,7 +18,7 @@ struct ReferenceTruthError {
   double position_rmse_m = 0;          ///< as the reference is
   double heading_rmse_rad = 0;         ///< as the reference is (wrapped differences)
   double landmark_rmse_m = 0;          ///< as the reference is
-  Se2Transform alignment;              ///< the SE(2) fit of the reference positions onto the truth
+  core::Se2d T_truth_ref;              ///< core::fitSe2 of the reference positions onto the truth
   double aligned_position_rmse_m = 0;  ///< after that fit
   double aligned_heading_rmse_rad = 0;
   double aligned_landmark_rmse_m = 0;

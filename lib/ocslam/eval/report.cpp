@@ -44,74 +44,85 @@ std::string formatTable(const std::string& title, const std::vector<EstimatorRep
   line("", [](const EstimatorReport& r) { return r.name; });
   rule();
   const auto scored = [](const EstimatorReport& r, double v, int p) {
-    return r.scored ? cell(v, p) : std::string("-");
+    return r.accuracy.scored ? cell(v, p) : std::string("-");
   };
-  line("Robot position RMSE (m)",
-       [&](const EstimatorReport& r) { return scored(r, r.errors.robot_position_rmse_m, 4); });
+  line("Robot position RMSE (m)", [&](const EstimatorReport& r) {
+    return scored(r, r.accuracy.errors.robot_position_rmse_m, 4);
+  });
   line("Robot heading RMSE (rad)", [&](const EstimatorReport& r) {
-    return r.errors.has_heading ? scored(r, r.errors.robot_heading_rmse_rad, 4) : "-";
+    const ErrorSummary& e = r.accuracy.errors;
+    return e.has_heading ? scored(r, e.robot_heading_rmse_rad, 4) : "-";
   });
   line("Robot pose NEES", [&](const EstimatorReport& r) {
-    return r.errors.has_heading ? scored(r, r.errors.robot_pose_nees, 4) : "-";
+    const ErrorSummary& e = r.accuracy.errors;
+    return e.has_heading ? scored(r, e.robot_pose_nees, 4) : "-";
   });
   line("Landmark position RMSE (m)", [&](const EstimatorReport& r) {
-    return r.scored && r.errors.has_landmarks ? cell(r.errors.landmark_position_rmse_m, 4) : "-";
+    const ErrorSummary& e = r.accuracy.errors;
+    return r.accuracy.scored && e.has_landmarks ? cell(e.landmark_position_rmse_m, 4) : "-";
   });
   line("Landmark position NEES", [&](const EstimatorReport& r) {
-    return r.scored && r.errors.has_landmarks ? cell(r.errors.landmark_position_nees, 4) : "-";
+    const ErrorSummary& e = r.accuracy.errors;
+    return r.accuracy.scored && e.has_landmarks ? cell(e.landmark_position_nees, 4) : "-";
   });
   line("Landmarks mapped", [](const EstimatorReport& r) {
-    return r.landmarks_mapped >= 0 ? std::to_string(r.landmarks_mapped) : std::string("-");
+    return r.run ? std::to_string(r.run->landmarks_mapped) : std::string("-");
   });
   line("Outliers rejected",
-       [](const EstimatorReport& r) { return std::to_string(r.outliers_rejected); });
+       [](const EstimatorReport& r) { return std::to_string(r.work.outliers_rejected); });
   bool any_association = false;
-  for (const EstimatorReport& r : rows) any_association |= r.associated;
+  for (const EstimatorReport& r : rows) any_association |= r.association.has_value();
   if (any_association) {
     line("Sightings matched", [](const EstimatorReport& r) {
-      return r.associated ? std::to_string(r.associated_matched) : std::string("-");
+      return r.association ? std::to_string(r.association->matched) : std::string("-");
     });
     line("Sightings ambiguous", [](const EstimatorReport& r) {
-      return r.associated ? std::to_string(r.associated_ambiguous) : std::string("-");
+      return r.association ? std::to_string(r.association->ambiguous_dropped) : std::string("-");
     });
     line("Candidates dropped (clutter)", [](const EstimatorReport& r) {
-      return r.associated ? std::to_string(r.associated_clutter) : std::string("-");
+      return r.association ? std::to_string(r.association->clutter_dropped) : std::string("-");
     });
   }
   bool any_band = false;
-  for (const EstimatorReport& r : rows) any_band |= r.pose_nees_in_band_fraction >= 0;
+  for (const EstimatorReport& r : rows)
+    any_band |= r.accuracy.pose_nees_in_band_fraction.has_value();
   if (any_band)
     line("Steps with NEES in 95% band", [](const EstimatorReport& r) {
-      if (r.pose_nees_in_band_fraction < 0) return std::string("-");
+      if (!r.accuracy.pose_nees_in_band_fraction) return std::string("-");
       char buf[32];
-      std::snprintf(buf, sizeof buf, "%.0f%%", 100.0 * r.pose_nees_in_band_fraction);
+      std::snprintf(buf, sizeof buf, "%.0f%%", 100.0 * *r.accuracy.pose_nees_in_band_fraction);
       return std::string(buf);
     });
   bool any_statistics = false;
-  for (const EstimatorReport& r : rows) any_statistics |= r.has_run_statistics;
+  for (const EstimatorReport& r : rows) any_statistics |= r.monte_carlo.has_value();
   if (any_statistics) {  // a Monte-Carlo study: the distribution and the verdict beside the mean
     line("Robot pose NEES, median", [&](const EstimatorReport& r) {
-      return r.has_run_statistics ? scored(r, r.median_pose_nees, 4) : "-";
+      return r.monte_carlo ? scored(r, r.monte_carlo->median_pose_nees, 4) : "-";
     });
     line("Diverged runs (in the mean)", [](const EstimatorReport& r) {
-      return r.has_run_statistics ? std::to_string(r.diverged_runs) : std::string("-");
+      return r.monte_carlo ? std::to_string(r.monte_carlo->diverged_runs) : std::string("-");
     });
     line("Pose ANEES in 95% interval", [&](const EstimatorReport& r) {
-      if (!r.has_run_statistics || !r.scored) return std::string("-");
+      if (!r.monte_carlo || !r.accuracy.scored) return std::string("-");
       char buf[32];
-      std::snprintf(buf, sizeof buf, "%.0f%% %s", 100.0 * r.anees_inside_fraction,
-                    r.consistent ? "ok" : "no");
+      std::snprintf(buf, sizeof buf, "%.0f%% %s", 100.0 * r.monte_carlo->anees_inside_fraction,
+                    r.monte_carlo->consistent ? "ok" : "no");
       return std::string(buf);
     });
   }
+  const auto failed_runs = [](const EstimatorReport& r) {
+    return r.monte_carlo ? r.monte_carlo->failed_runs : 0;
+  };
   bool any_failure = false;
-  for (const EstimatorReport& r : rows) any_failure |= r.failure_step >= 0 || r.failed_runs > 0;
+  for (const EstimatorReport& r : rows)
+    any_failure |= (r.run && r.run->failed()) || failed_runs(r) > 0;
   if (any_failure)
-    line("Numerical failure", [](const EstimatorReport& r) {
-      if (r.failed_runs > 0) return std::to_string(r.failed_runs) + " runs";
-      return r.failure_step >= 0 ? "step " + std::to_string(r.failure_step) : std::string("-");
+    line("Numerical failure", [&](const EstimatorReport& r) {
+      if (failed_runs(r) > 0) return std::to_string(failed_runs(r)) + " runs";
+      return r.run && r.run->failed() ? "step " + std::to_string(r.run->failure_step)
+                                      : std::string("-");
     });
-  line("Total CPU time (s)", [](const EstimatorReport& r) { return cell(r.cpu_time_s, 4); });
+  line("Total CPU time (s)", [](const EstimatorReport& r) { return cell(r.work.cpu_time_s, 4); });
   rule();
   return out.str();
 }

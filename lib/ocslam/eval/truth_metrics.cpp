@@ -1,10 +1,9 @@
 #include "ocslam/eval/truth_metrics.h"
 
 #include <Eigen/Cholesky>
-#include <climits>
 #include <cmath>
-#include <cstdint>
 #include <stdexcept>
+#include <utility>
 
 namespace ocslam::eval {
 
@@ -152,110 +151,44 @@ void MonteCarloAccumulator::merge(const MonteCarloAccumulator& other) {
   runs_ += other.runs_;
 }
 
-namespace {
-
-// A sum as [partials...] or {"partials": [...], "special": "inf" | "-inf" | "nan"}.
-nlohmann::json sumToJson(const ExactSum& s) {
-  nlohmann::json p = s.partials();
-  if (!s.hasSpecial()) return p;
-  const double v = s.special();
-  return {{"partials", p}, {"special", std::isnan(v) ? "nan" : v > 0 ? "inf" : "-inf"}};
+MonteCarloAccumulator::Sums MonteCarloAccumulator::sums() const {
+  Sums s;
+  s.runs = runs_;
+  s.position_sq = pos_sq_;
+  s.heading_sq = head_sq_;
+  s.pose_nees = nees_;
+  s.landmark_sq = lm_sq_;
+  s.landmark_nees = lm_nees_;
+  s.position_var = pos_var_;
+  s.heading_var = head_var_;
+  s.landmark_runs = lm_runs_;
+  return s;
 }
 
-ExactSum sumFromJson(const nlohmann::json& j, const std::string& what) {
-  const nlohmann::json* partials = &j;
-  double special = 0;
-  bool has_special = false;
-  if (j.is_object()) {
-    if (!j.contains("partials") || !j.contains("special") || !j["special"].is_string())
-      throw std::invalid_argument(what + ": expected {\"partials\": [...], \"special\": ...}");
-    partials = &j["partials"];
-    const std::string sp = j["special"];
-    if (sp == "inf")
-      special = HUGE_VAL;
-    else if (sp == "-inf")
-      special = -HUGE_VAL;
-    else if (sp == "nan")
-      special = std::nan("");
-    else
-      throw std::invalid_argument(what + ": expected special inf, -inf or nan");
-    has_special = true;
-  }
-  if (!partials->is_array()) throw std::invalid_argument(what + ": expected an array of numbers");
-  std::vector<double> v;
-  for (const auto& x : *partials) {
-    if (!x.is_number()) throw std::invalid_argument(what + ": expected an array of numbers");
-    const double d = x.get<double>();
-    if (!std::isfinite(d)) throw std::invalid_argument(what + ": expected finite partials");
-    v.push_back(d);
-  }
-  return ExactSum::fromParts(v, special, has_special);
-}
-
-const char* const kSumNames[] = {"position_sq",   "heading_sq",   "pose_nees",  "landmark_sq",
-                                 "landmark_nees", "position_var", "heading_var"};
-constexpr int kSums = 7;
-
-}  // namespace
-
-nlohmann::json MonteCarloAccumulator::toJson() const {
-  nlohmann::json j;
-  j["runs"] = runs_;
-  j["steps"] = pos_sq_.size();
-  const std::vector<ExactSum>* sums[] = {&pos_sq_,  &head_sq_, &nees_,    &lm_sq_,
-                                         &lm_nees_, &pos_var_, &head_var_};
-  for (int i = 0; i < kSums; ++i) {
-    nlohmann::json a = nlohmann::json::array();
-    for (const ExactSum& s : *sums[i]) a.push_back(sumToJson(s));
-    j["sums"][kSumNames[i]] = std::move(a);
-  }
-  j["landmark_runs"] = lm_runs_;
-  return j;
-}
-
-MonteCarloAccumulator MonteCarloAccumulator::fromJson(const nlohmann::json& j) {
+MonteCarloAccumulator MonteCarloAccumulator::fromSums(Sums sums) {
   MonteCarloAccumulator a;
-  // Counts are checked before they are narrowed to int (4294967300 must not wrap to 4).
-  const auto isCount = [](const nlohmann::json& c, std::int64_t most) {
-    if (c.is_number_unsigned()) return c.get<std::uint64_t>() <= static_cast<std::uint64_t>(most);
-    return c.is_number_integer() && c.get<std::int64_t>() >= 0 && c.get<std::int64_t>() <= most;
-  };
-  if (!j.is_object() || !j.contains("runs") || !isCount(j["runs"], INT_MAX))
-    throw std::invalid_argument("accumulator: expected \"runs\" (a count)");
-  if (!j.contains("steps") || !j["steps"].is_number_unsigned())
-    throw std::invalid_argument("accumulator: expected \"steps\" (a count)");
-  a.runs_ = j["runs"];
-  const std::size_t n = j["steps"];
-  if (a.runs_ == 0) return a;
-  std::vector<ExactSum>* sums[] = {&a.pos_sq_,  &a.head_sq_, &a.nees_,    &a.lm_sq_,
-                                   &a.lm_nees_, &a.pos_var_, &a.head_var_};
-  if (!j.contains("sums") || !j["sums"].is_object())
-    throw std::invalid_argument("accumulator: expected \"sums\"");
-  for (int i = 0; i < kSums; ++i) {
-    const std::string name = std::string("sums.") + kSumNames[i];
-    const auto it = j["sums"].find(kSumNames[i]);
-    if (it == j["sums"].end() || !it->is_array() || it->size() != n)
-      throw std::invalid_argument(name + ": expected an array of " + std::to_string(n) + " sums");
-    for (std::size_t k = 0; k < n; ++k) {
-      const std::string where = name + "[" + std::to_string(k) + "]";
-      sums[i]->push_back(sumFromJson((*it)[k], where));
-      // Sums of squares and of NEES: a negative or non-finite one is not a study's.
-      const double v = sums[i]->back().value();
-      if (!(std::isfinite(v) && v >= 0.0))
-        throw std::invalid_argument(where +
-                                    ": expected a finite, non-negative sum (of squares "
-                                    "or NEES values)");
-    }
-  }
-  if (!j.contains("landmark_runs") || !j["landmark_runs"].is_array() ||
-      j["landmark_runs"].size() != n)
-    throw std::invalid_argument("landmark_runs: expected an array of " + std::to_string(n) +
-                                " counts");
-  for (const auto& c : j["landmark_runs"]) {
-    if (!isCount(c, a.runs_))
-      throw std::invalid_argument("landmark_runs: expected counts between 0 and runs");
-    a.lm_runs_.push_back(c.get<int>());
-  }
+  if (sums.runs < 0) throw std::invalid_argument("Monte-Carlo sums: a negative run count");
+  if (sums.runs == 0) return a;
+  const std::size_t n = sums.position_sq.size();
+  for (const std::vector<ExactSum>* v :
+       {&sums.heading_sq, &sums.pose_nees, &sums.landmark_sq, &sums.landmark_nees,
+        &sums.position_var, &sums.heading_var})
+    if (v->size() != n)
+      throw std::invalid_argument("Monte-Carlo sums: series of different numbers of steps");
+  if (sums.landmark_runs.size() != n)
+    throw std::invalid_argument("Monte-Carlo sums: series of different numbers of steps");
+  for (const int c : sums.landmark_runs)
+    if (c < 0 || c > sums.runs)
+      throw std::invalid_argument("Monte-Carlo sums: landmark run counts outside [0, runs]");
+  a.runs_ = sums.runs;
+  a.pos_sq_ = std::move(sums.position_sq);
+  a.head_sq_ = std::move(sums.heading_sq);
+  a.nees_ = std::move(sums.pose_nees);
+  a.lm_sq_ = std::move(sums.landmark_sq);
+  a.lm_nees_ = std::move(sums.landmark_nees);
+  a.pos_var_ = std::move(sums.position_var);
+  a.head_var_ = std::move(sums.heading_var);
+  a.lm_runs_ = std::move(sums.landmark_runs);
   return a;
 }
 

@@ -11,7 +11,6 @@
 
 #include <Eigen/Core>
 #include <map>
-#include <nlohmann/json.hpp>
 #include <vector>
 
 #include "ocslam/core/pose2.h"
@@ -85,10 +84,20 @@ class MonteCarloAccumulator {
   std::vector<double> positionSigma() const;
   std::vector<double> headingSigma() const;
 
-  /// The sufficient statistics (run count, per-step exact sums, landmark run counts) as JSON,
-  /// and back (docs/sharding.md); fromJson throws std::invalid_argument naming the bad field.
-  nlohmann::json toJson() const;
-  static MonteCarloAccumulator fromJson(const nlohmann::json& j);
+  /// The sufficient statistics: the run count and, per step, the exact sums over runs and the
+  /// number of runs with a scored landmark mapped (what a partial result holds, docs/sharding.md;
+  /// its JSON is output/accumulator_json.h).
+  struct Sums {
+    int runs = 0;
+    std::vector<ExactSum> position_sq, heading_sq, pose_nees, landmark_sq, landmark_nees,
+        position_var, heading_var;
+    std::vector<int> landmark_runs;
+  };
+  Sums sums() const;
+  /// The accumulator whose statistics are `sums` (none when sums.runs is 0). Throws
+  /// std::invalid_argument unless every per-step series has one entry per step and the landmark
+  /// run counts are within [0, runs].
+  static MonteCarloAccumulator fromSums(Sums sums);
 
  private:
   int runs_ = 0;

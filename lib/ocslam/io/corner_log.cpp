@@ -77,9 +77,8 @@ class CornerLogParser {
  private:
   void readFormatLine() {
     if (!in_.next())
-      throw core::InputError(
-          in_.path(), in_.lineNumber() + 1,
-          "end of file: expected '" + std::string(kCornerLogFormatLine) + "' as the first record");
+      in_.failAtEnd("end of file: expected '" + std::string(kCornerLogFormatLine) +
+                    "' as the first record");
     const auto& tok = in_.tokens();
     if (tok[0] != "FORMAT")
       in_.fail("expected '" + std::string(kCornerLogFormatLine) + "' as the first record, found '" +
@@ -227,8 +226,7 @@ class CornerLogParser {
 
   void finish() {
     if (rec_.steps.empty())
-      throw core::InputError(in_.path(), in_.lineNumber() + 1,
-                             "end of file without any ODOM record (expected at least one pose)");
+      in_.failAtEnd("end of file without any ODOM record (expected at least one pose)");
     if (truth_count_ == 0) return;
     for (std::size_t k = 0; k < rec_.steps.size(); ++k)
       if (truth_lines_[k] == 0)

@@ -40,25 +40,24 @@ DatasetFormat detectDatasetFormat(const std::string& path) {
   if (inputKind(path) == InputKind::kDirectory) {
     if (fs::exists(fs::path(path) / "Barcodes.dat", ec)) return DatasetFormat::kMrclam;
     if (fs::exists(fs::path(path) / "vp_laser_trees.txt", ec)) return DatasetFormat::kVictoriaRaw;
-    throw core::InputError(
-        path, 0,
-        "cannot tell the format of this folder (expected Barcodes.dat for MRCLAM or "
-        "vp_laser_trees.txt for Victoria Park raw); give --format");
+    throw UnknownFormatError(path, 0,
+                             "cannot tell the format of this folder (expected Barcodes.dat for "
+                             "MRCLAM or vp_laser_trees.txt for Victoria Park raw)");
   }
   LineReader reader(path);
   if (!reader.next())
-    throw core::InputError(
-        path, reader.lineNumber() + 1,
-        "no records (expected 'FORMAT corner-log 1', ODOMETRY, LANDMARK or a g2o VERTEX_/EDGE_ "
-        "record as the first record; give --format for other inputs)");
+    throw UnknownFormatError(path, reader.lineNumber() + 1,
+                             "no records (expected 'FORMAT corner-log 1', ODOMETRY, LANDMARK or a "
+                             "g2o VERTEX_/EDGE_ record as the first record)");
   const std::string first(reader.token(0));
   if (first == "FORMAT") return DatasetFormat::kCornerLog;
   if (first == "ODOMETRY" || first == "LANDMARK") return DatasetFormat::kVictoriaIsam;
   if (first.rfind("VERTEX_", 0) == 0 || first.rfind("EDGE_", 0) == 0 || first == "FIX")
     return DatasetFormat::kG2o;
-  reader.fail("cannot tell the format from the first record '" + first.substr(0, 40) +
-              "' (expected FORMAT corner-log 1, ODOMETRY, LANDMARK or a g2o VERTEX_/EDGE_ "
-              "record); give --format");
+  throw UnknownFormatError(path, reader.lineNumber(),
+                           "cannot tell the format from the first record '" + first.substr(0, 40) +
+                               "' (expected FORMAT corner-log 1, ODOMETRY, LANDMARK or a g2o "
+                               "VERTEX_/EDGE_ record)");
 }
 
 Dataset loadDataset(const std::string& path, DatasetFormat format, const DatasetOptions& options) {

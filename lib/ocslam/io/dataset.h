@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "ocslam/core/input_error.h"
 #include "ocslam/core/position_fix.h"
 #include "ocslam/core/recording.h"
 #include "ocslam/io/g2o.h"
@@ -20,11 +21,18 @@ enum class DatasetFormat { kCornerLog, kVictoriaIsam, kVictoriaRaw, kMrclam, kG2
 const char* datasetFormatName(DatasetFormat f);
 /// Parses a format name; throws core::InputError-free std::invalid_argument on unknown names.
 DatasetFormat datasetFormatFromName(const std::string& name);
+/// What detectDatasetFormat throws when the content does not tell the format (a readable folder
+/// or file of none it knows): the format has to be named (the apps' --format).
+class UnknownFormatError : public core::InputError {
+ public:
+  using core::InputError::InputError;
+};
+
 /// Detects the format of `path`: a folder holding Barcodes.dat is MRCLAM, one holding
 /// vp_laser_trees.txt is Victoria Park raw; a file whose first record is `FORMAT corner-log 1`
 /// is a corner log, one starting with ODOMETRY or LANDMARK is the Victoria Park graph, one
 /// starting with a VERTEX_... or EDGE_... record (or FIX) is a g2o file.
-/// Throws core::InputError when it cannot tell.
+/// Throws UnknownFormatError when it cannot tell, core::InputError for a path it cannot read.
 DatasetFormat detectDatasetFormat(const std::string& path);
 
 struct DatasetOptions {

@@ -107,9 +107,8 @@ class G2oLoader {
 
   core::Recording finish(const LineReader& in) {
     if (chain_.empty())
-      throw core::InputError(in.path(), in.lineNumber() + 1,
-                             "end of file without any EDGE_SE2 odometry edge (expected " +
-                                 std::string(kRecords) + " records, at least one EDGE_SE2)");
+      in.failAtEnd("end of file without any EDGE_SE2 odometry edge (expected " +
+                   std::string(kRecords) + " records, at least one EDGE_SE2)");
     // Every pose must be on the chain; report the first one (in file order) that is not.
     int stray_line = 0, stray_id = -1;
     for (const auto& [id, v] : poses_)

@@ -84,6 +84,32 @@ void LineReader::fail(const std::string& what) const {
   throw core::InputError(path_, line_no_, what);
 }
 
+void LineReader::failAtEnd(const std::string& what) const {
+  throw core::InputError(path_, line_no_ + 1, what);
+}
+
+void LineReader::failNoRows(const std::string& rows) const {
+  failAtEnd("expected " + rows + ", found end of file");
+}
+
+bool LineReader::checkTimeOrder(double t, TimeOrder order) {
+  const bool first = !has_previous_time_;
+  const double previous = previous_time_;
+  has_previous_time_ = true;
+  previous_time_ = t;
+  if (first) return false;
+  if (order == TimeOrder::kIncreasing) {
+    if (!(t > previous))
+      fail("time " + std::to_string(t) +
+           " does not increase (previous row: " + std::to_string(previous) + ")");
+    return false;
+  }
+  if (t < previous)
+    fail("time " + std::to_string(t) + " is earlier than the previous row's " +
+         std::to_string(previous) + " (rows must be in time order)");
+  return t == previous;
+}
+
 void LineReader::failByte(std::size_t column) const {
   const unsigned char c = static_cast<unsigned char>(line_[column]);
   if (c == '\r')

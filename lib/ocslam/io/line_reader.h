@@ -66,8 +66,24 @@ class LineReader {
   /// Token i as an integer within [lo, hi].
   std::int64_t integer(std::size_t i, const char* name, std::int64_t lo, std::int64_t hi) const;
 
+  /// How a row's time must follow the previous row's (checkTimeOrder).
+  enum class TimeOrder {
+    kIncreasing,     ///< later than the previous row's
+    kNonDecreasing,  ///< not earlier: a row may repeat the previous row's time
+  };
+  /// Checks the time `t` of the current row against the time of the row it was last called for
+  /// (the first call checks nothing) and remembers t. Fails "time T does not increase (previous
+  /// row: P)" (kIncreasing) or "time T is earlier than the previous row's P (rows must be in
+  /// time order)" (kNonDecreasing). True when t repeats the previous row's time (kNonDecreasing).
+  bool checkTimeOrder(double t, TimeOrder order);
+
   /// Throws core::InputError at the current line.
   [[noreturn]] void fail(const std::string& what) const;
+  /// Throws core::InputError at the line after the last one read: where a record the file
+  /// lacks was due, once next() has returned false.
+  [[noreturn]] void failAtEnd(const std::string& what) const;
+  /// failAtEnd("expected `rows`, found end of file"): a file without any of its data rows.
+  [[noreturn]] void failNoRows(const std::string& rows) const;
 
  private:
   /// Reads the next raw line into line_ (at most max_line_bytes_ + a chunk); false at the end.
@@ -82,6 +98,8 @@ class LineReader {
   int line_no_ = 0;
   std::string line_;
   std::vector<std::string_view> tokens_;
+  bool has_previous_time_ = false;  ///< checkTimeOrder has seen a row
+  double previous_time_ = 0.0;
 };
 
 /// Parses a whole string_view as a finite double; false if it is not one.

@@ -12,6 +12,7 @@
 
 #include "ocslam/core/angles.h"
 #include "ocslam/core/input_error.h"
+#include "ocslam/core/se2.h"
 #include "ocslam/io/line_reader.h"
 #include "ocslam/models/range_bearing_model.h"
 #include "ocslam/models/unicycle_model.h"
@@ -39,21 +40,6 @@ struct ViconRow {
   int line = 0;
 };
 
-/// Line to blame when a file ends without a data row: the line after the last one read.
-[[noreturn]] void failNoRows(const LineReader& in, const std::string& what) {
-  throw core::InputError(in.path(), in.lineNumber() + 1,
-                         "expected " + what + ", found end of file");
-}
-
-/// Fails unless `t` does not go back in time; true when it repeats the previous time.
-bool checkTimeOrder(const LineReader& in, double t, double previous, bool first) {
-  if (first) return false;
-  if (t < previous)
-    in.fail("time " + std::to_string(t) + " is earlier than the previous row's " +
-            std::to_string(previous) + " (rows must be in time order)");
-  return t == previous;
-}
-
 std::map<int, int> readBarcodes(const std::string& path) {
   LineReader in(path);
   std::map<int, int> subject_of;  // barcode -> subject
@@ -68,7 +54,7 @@ std::map<int, int> readBarcodes(const std::string& path) {
     subject_of[barcode] = subject;
     seen_subjects[subject] = barcode;
   }
-  if (subject_of.empty()) failNoRows(in, "'subject barcode' rows");
+  if (subject_of.empty()) in.failNoRows("'subject barcode' rows");
   return subject_of;
 }
 
@@ -87,7 +73,7 @@ std::map<int, Eigen::Vector2d> readLandmarkTruth(const std::string& path,
       in.fail("landmark " + std::to_string(subject) + " listed twice");
     if (sigma) (*sigma)[subject] = std::max({sx, sy, kMinKnownSigma});
   }
-  if (landmarks.empty()) failNoRows(in, "landmark rows");
+  if (landmarks.empty()) in.failNoRows("landmark rows");
   return landmarks;
 }
 
@@ -98,7 +84,7 @@ std::vector<OdometryRow> readOdometry(const std::string& path, MrclamReport* rep
   while (in.next()) {
     in.expectFields(3, "odometry row (time v w)");
     OdometryRow row{in.time(0, "time"), in.rate(1, "v"), in.rate(2, "w")};
-    const bool repeat = checkTimeOrder(in, row.t, rows.empty() ? 0.0 : rows.back().t, rows.empty());
+    const bool repeat = in.checkTimeOrder(row.t, LineReader::TimeOrder::kNonDecreasing);
     ++report->odometry_rows;
     if (repeat) {
       rows.back() = row;
@@ -107,7 +93,7 @@ std::vector<OdometryRow> readOdometry(const std::string& path, MrclamReport* rep
       rows.push_back(row);
     }
   }
-  if (rows.empty()) failNoRows(in, "odometry rows (time v w)");
+  if (rows.empty()) in.failNoRows("odometry rows (time v w)");
   return rows;
 }
 
@@ -116,8 +102,6 @@ std::vector<Sighting> readSightings(const std::string& path, const std::map<int,
                                     MrclamReport* report) {
   LineReader in(path);
   std::vector<Sighting> rows;
-  double previous = 0.0;
-  bool first = true;
   while (in.next()) {
     in.expectFields(4, "measurement row (time barcode range bearing)");
     Sighting s;
@@ -127,9 +111,7 @@ std::vector<Sighting> readSightings(const std::string& path, const std::map<int,
     s.bearing = in.number(3, "bearing");
     if (std::abs(s.bearing) > core::kPi) in.fail("bearing must be within [-pi, pi]");
     s.line = in.lineNumber();
-    checkTimeOrder(in, s.t, previous, first);
-    previous = s.t;
-    first = false;
+    in.checkTimeOrder(s.t, LineReader::TimeOrder::kNonDecreasing);
     ++report->measurement_rows;
 
     const auto it = subject_of.find(barcode);
@@ -144,8 +126,7 @@ std::vector<Sighting> readSightings(const std::string& path, const std::map<int,
     s.subject = it->second;
     rows.push_back(s);
   }
-  if (report->measurement_rows == 0)
-    failNoRows(in, "measurement rows (time barcode range bearing)");
+  if (report->measurement_rows == 0) in.failNoRows("measurement rows (time barcode range bearing)");
   return rows;
 }
 
@@ -158,10 +139,10 @@ std::vector<ViconRow> readVicon(const std::string& path) {
     row.t = in.time(0, "time");
     row.pose << in.coordinate(1, "x"), in.coordinate(2, "y"), in.number(3, "theta");
     row.line = in.lineNumber();
-    checkTimeOrder(in, row.t, rows.empty() ? 0.0 : rows.back().t, rows.empty());
+    in.checkTimeOrder(row.t, LineReader::TimeOrder::kNonDecreasing);
     rows.push_back(row);
   }
-  if (rows.empty()) failNoRows(in, "ground-truth rows (time x y theta)");
+  if (rows.empty()) in.failNoRows("ground-truth rows (time x y theta)");
   return rows;
 }
 
@@ -371,18 +352,18 @@ StartResection resectStart(const core::Recording& rec, double min_window_s) {
                            "resecting START needs a motion model and an invertible measurement "
                            "model");
   StartResection fit;
-  std::vector<Eigen::Vector2d> local, world;  // each sighting in pose 0's frame, and its survey
-  core::Pose2 x = core::Pose2::Zero();
+  // Each sighting in pose 0's frame (frame 0) and in the survey frame.
+  std::vector<Eigen::Vector2d> in_pose0, in_survey;
+  core::Pose2 x = core::Pose2::Zero();  // pose k dead-reckoned in frame 0: T_0_k
   for (std::size_t k = 0; k < rec.steps.size(); ++k) {
     if (k > 0)
       x = rec.motion->propagate(x, rec.steps[k - 1].control, rec.steps[k].t - rec.steps[k - 1].t);
     for (const core::Observation& o : rec.steps[k].observations) {
       const auto known = rec.known.find(o.landmark_id);
       if (known == rec.known.end()) continue;
-      const Eigen::Vector2d r = rec.measurement->toRelative(o.z);
-      const double c = std::cos(x(2)), s = std::sin(x(2));
-      local.push_back(x.head<2>() + Eigen::Vector2d(c * r.x() - s * r.y(), s * r.x() + c * r.y()));
-      world.push_back(known->second.p);
+      const Eigen::Vector2d r = rec.measurement->toRelative(o.z);  // in the robot frame k
+      in_pose0.push_back(core::Se2d::fromPose(x) * r);
+      in_survey.push_back(known->second.p);
       if (std::find(fit.subjects.begin(), fit.subjects.end(), o.landmark_id) == fit.subjects.end())
         fit.subjects.push_back(o.landmark_id);
       fit.window_s = rec.steps[k].t - rec.steps.front().t;
@@ -391,35 +372,21 @@ StartResection resectStart(const core::Recording& rec, double min_window_s) {
     if (fit.subjects.size() >= 2 && rec.steps[k].t - rec.steps.front().t >= min_window_s) break;
   }
   if (fit.subjects.size() < 2)
-    throw core::InputError(where, 0,
-                           "resecting START needs sightings of two distinct KNOWN landmarks (" +
-                               std::to_string(fit.subjects.size()) +
-                               " seen); give more --known-landmarks");
-  // Closed-form 2-D Procrustes: the rotation that best maps the centred local points onto the
-  // centred survey points, then the translation between the centroids.
-  Eigen::Vector2d lc = Eigen::Vector2d::Zero(), wc = Eigen::Vector2d::Zero();
-  for (std::size_t i = 0; i < local.size(); ++i) {
-    lc += local[i];
-    wc += world[i];
-  }
-  lc /= static_cast<double>(local.size());
-  wc /= static_cast<double>(world.size());
-  double dot = 0.0, cross = 0.0;
-  for (std::size_t i = 0; i < local.size(); ++i) {
-    const Eigen::Vector2d a = local[i] - lc, b = world[i] - wc;
-    dot += a.dot(b);
-    cross += a.x() * b.y() - a.y() * b.x();
-  }
-  const double theta = std::atan2(cross, dot);
-  const double c = std::cos(theta), s = std::sin(theta);
-  const Eigen::Matrix2d rot = (Eigen::Matrix2d() << c, -s, s, c).finished();
-  const Eigen::Vector2d t = wc - rot * lc;
+    throw KnownSubjectsError(where, 0,
+                             "resecting START needs sightings of two distinct KNOWN landmarks (" +
+                                 std::to_string(fit.subjects.size()) + " seen)");
+  // Pose 0 in the survey frame, T_survey_0, is the rigid fit of frame 0's points onto the
+  // survey's (core::fitSe2, the closed-form 2-D Procrustes). The two distinct KNOWN subjects
+  // give two distinct survey points, so the fit is defined unless every sighting in frame 0
+  // falls on one point, which no real recording does.
+  const core::Se2d T_survey_0 = core::fitSe2(in_pose0, in_survey);
   double sum_sq = 0.0;
-  for (std::size_t i = 0; i < local.size(); ++i)
-    sum_sq += (rot * local[i] + t - world[i]).squaredNorm();
-  fit.sightings = static_cast<int>(local.size());
-  fit.rms_m = std::sqrt(sum_sq / static_cast<double>(local.size()));
-  fit.start = core::Pose2(t.x(), t.y(), core::wrapAngle(theta));
+  for (std::size_t i = 0; i < in_pose0.size(); ++i)
+    sum_sq += (T_survey_0 * in_pose0[i] - in_survey[i]).squaredNorm();
+  fit.sightings = static_cast<int>(in_pose0.size());
+  fit.rms_m = std::sqrt(sum_sq / static_cast<double>(in_pose0.size()));
+  fit.start = T_survey_0.toPose();
+  fit.start(2) = core::wrapAngle(fit.start(2));
   return fit;
 }
 
@@ -440,9 +407,9 @@ core::Recording loadMrclam(const std::string& dir, const MrclamOptions& options,
   for (int subject : options.known_subjects) {
     const auto it = rec.truth_landmarks.find(subject);
     if (it == rec.truth_landmarks.end())
-      throw core::InputError(dir + "/Landmark_Groundtruth.dat", 0,
-                             "expected landmark subject " + std::to_string(subject) +
-                                 " (--known-landmarks) in the survey");
+      throw KnownSubjectsError(dir + "/Landmark_Groundtruth.dat", 0,
+                               "expected landmark subject " + std::to_string(subject) +
+                                   " in the survey, as a KNOWN landmark");
     rec.known[subject] = core::KnownLandmark{it->second, survey_sigma[subject]};
   }
   const std::string odometry_path = dir + "/" + robot + "_Odometry.dat";
@@ -617,7 +584,7 @@ OdometryScale fitOdometryScale(const std::string& dir, int excluded_robot) {
   if (fit.robots.empty() || mv <= 0 || mw <= 0)
     throw core::InputError(dir, 0,
                            "expected another robot with Robot<N>_Groundtruth.dat and odometry to "
-                           "fit the odometry scale on (--odometry-scale auto)");
+                           "fit the odometry scale on");
   fit.v_scale = cv / mv;
   fit.w_scale = cw / mw;
   return fit;
@@ -677,7 +644,7 @@ MrclamNoise fitMrclamNoise(const std::string& dir, int excluded_robot, const Odo
   if (rv.empty() || rr.empty())
     throw core::InputError(dir, 0,
                            "expected another robot with Robot<N>_Groundtruth.dat, odometry and "
-                           "landmark sightings to fit the noise on (--mrclam-noise auto)");
+                           "landmark sightings to fit the noise on");
   const double qv = robustRms(rv, &fit.velocity_windows_rejected);
   const double qw = robustRms(rw, &fit.turn_rate_windows_rejected);
   fit.velocity_noise_density = qv * qv / fit.window_s;

@@ -16,6 +16,7 @@
 
 #include <string>
 
+#include "ocslam/core/input_error.h"
 #include "ocslam/core/recording.h"
 
 namespace ocslam::io {
@@ -65,6 +66,14 @@ struct MrclamOptions {
 
 /// The smallest sigma a KNOWN landmark from the survey gets (m): the survey lists 0 for some.
 inline constexpr double kMinKnownSigma = 1e-3;
+
+/// What loadMrclam throws when MrclamOptions::known_subjects cannot be met: a subject the survey
+/// lacks, or (resecting START) fewer than two of them sighted. The apps name their option for
+/// the subjects (--known-landmarks) after the message.
+class KnownSubjectsError : public core::InputError {
+ public:
+  using core::InputError::InputError;
+};
 
 /// Odometry scales fitted against Vicon (docs/datasets.md, "MRCLAM odometry calibration").
 struct OdometryScale {

@@ -139,9 +139,7 @@ class GraphBuilder {
 
   /// Completes the last step (no ODOMETRY leaves it when the whole chain was read).
   core::Recording finish(const LineReader& in) {
-    if (rec_.steps.empty())
-      throw core::InputError(in.path(), in.lineNumber() + 1,
-                             "expected ODOMETRY and LANDMARK records, found none");
+    if (rec_.steps.empty()) in.failAtEnd("expected ODOMETRY and LANDMARK records, found none");
     core::Step& last = rec_.steps.back();
     if (last.control.size() == 0) {
       // The last control is never applied (recording.h); keep it zero with the previous noise

@@ -21,19 +21,6 @@ namespace {
 
 constexpr int kMaxDetectionsPerScan = 10000;
 
-/// Line to blame when a file ends without a data row: the line after the last one read.
-[[noreturn]] void failNoRows(const LineReader& in, const std::string& what) {
-  throw core::InputError(in.path(), in.lineNumber() + 1,
-                         "expected " + what + ", found end of file");
-}
-
-/// Fails unless t is later than the previous row's time.
-void checkIncreasing(const LineReader& in, double t, double previous, bool first) {
-  if (!first && !(t > previous))
-    in.fail("time " + std::to_string(t) +
-            " does not increase (previous row: " + std::to_string(previous) + ")");
-}
-
 std::vector<VictoriaOdometrySample> readOdometry(const std::string& path) {
   LineReader in(path);
   std::vector<VictoriaOdometrySample> rows;
@@ -41,10 +28,10 @@ std::vector<VictoriaOdometrySample> readOdometry(const std::string& path) {
     in.expectFields(3, "odometry row (time speed steering)");
     VictoriaOdometrySample s{in.time(0, "time"), in.rate(1, "speed"), in.number(2, "steering")};
     if (!(std::abs(s.steering) < core::kPi / 2)) in.fail("steering must be within (-pi/2, pi/2)");
-    checkIncreasing(in, s.t, rows.empty() ? 0.0 : rows.back().t, rows.empty());
+    in.checkTimeOrder(s.t, LineReader::TimeOrder::kIncreasing);
     rows.push_back(s);
   }
-  if (rows.empty()) failNoRows(in, "odometry rows (time speed steering)");
+  if (rows.empty()) in.failNoRows("odometry rows (time speed steering)");
   return rows;
 }
 
@@ -59,7 +46,7 @@ std::vector<VictoriaLaserScan> readScans(const std::string& path, int max_scans)
     const int n = static_cast<int>(in.integer(1, "n", 0, kMaxDetectionsPerScan));
     in.expectFields(2 + 3 * static_cast<std::size_t>(n),
                     "laser row with n = " + std::to_string(n) + " (time n and n triples)");
-    checkIncreasing(in, scan.t, scans.empty() ? 0.0 : scans.back().t, scans.empty());
+    in.checkTimeOrder(scan.t, LineReader::TimeOrder::kIncreasing);
     scan.detections.reserve(n);
     for (int k = 0; k < n; ++k) {
       const std::size_t f = 2 + 3 * static_cast<std::size_t>(k);
@@ -73,7 +60,7 @@ std::vector<VictoriaLaserScan> readScans(const std::string& path, int max_scans)
     }
     scans.push_back(std::move(scan));
   }
-  if (scans.empty()) failNoRows(in, "laser rows (time n r1 a1 d1 ...)");
+  if (scans.empty()) in.failNoRows("laser rows (time n r1 a1 d1 ...)");
   return scans;
 }
 
@@ -83,10 +70,10 @@ std::vector<VictoriaGpsFix> readGps(const std::string& path) {
   while (in.next()) {
     in.expectFields(3, "GPS row (time x y)");
     VictoriaGpsFix g{in.time(0, "time"), in.coordinate(1, "x"), in.coordinate(2, "y")};
-    checkIncreasing(in, g.t, rows.empty() ? 0.0 : rows.back().t, rows.empty());
+    in.checkTimeOrder(g.t, LineReader::TimeOrder::kIncreasing);
     rows.push_back(g);
   }
-  if (rows.empty()) failNoRows(in, "GPS rows (time x y)");
+  if (rows.empty()) in.failNoRows("GPS rows (time x y)");
   return rows;
 }
 

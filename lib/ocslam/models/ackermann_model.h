@@ -19,7 +19,8 @@ namespace ocslam::models {
 
 class AckermannModel final : public core::MotionModel {
  public:
-  /// Car geometry in metres (info.txt and car.bmp of the dataset).
+  /// Car geometry in metres (info.txt and car.bmp of the dataset), each value named by its field.
+  // NOLINTBEGIN(readability-magic-numbers)
   struct Parameters {
     double L = 2.83;  ///< wheelbase, rear axle to front axle
     double H = 0.76;  ///< lateral offset of the rear-left encoder wheel from the centreline
@@ -29,6 +30,7 @@ class AckermannModel final : public core::MotionModel {
     double a = 3.78;
     double b = 0.5;  ///< lateral offset of the laser from the centreline (to the left)
   };
+  // NOLINTEND(readability-magic-numbers)
 
   AckermannModel() = default;
   explicit AckermannModel(const Parameters& p) : p_(p) {}

@@ -104,12 +104,9 @@ nlohmann::json monteCarloJson(const nlohmann::json& study, const MonteCarloResul
   for (std::size_t i = 0; i < rows.size(); ++i) {
     const eval::EstimatorReport& r = rows[i];
     const replay::MonteCarloEstimatorResult& e = result.estimators[i];
-    nlohmann::json f = estimatorJson(r);
-    f.erase(keys::kFinalPose);
-    f.erase(keys::kLandmarksMapped);
-    f[keys::kCpuTimePerRun] = result.runs > 0 ? r.cpu_time_s / result.runs : 0.0;
-    f[keys::kFailedRuns] = r.failed_runs;
-    f.erase(keys::kFailure);
+    nlohmann::json f = estimatorJson(r);  // no single run's outcome: no final pose, failure
+    f[keys::kCpuTimePerRun] = result.runs > 0 ? r.work.cpu_time_s / result.runs : 0.0;
+    f[keys::kFailedRuns] = r.monte_carlo ? r.monte_carlo->failed_runs : 0;
     addRunStatistics(e, &f);
     j[keys::kFilters].push_back(f);
   }

@@ -10,6 +10,7 @@
 #include "ocslam/core/input_error.h"
 #include "ocslam/io/atomic_file.h"
 #include "ocslam/io/json_file.h"
+#include "ocslam/output/accumulator_json.h"
 #include "ocslam/output/json_keys.h"
 #include "ocslam/output/monte_carlo_files.h"
 
@@ -45,10 +46,14 @@ nlohmann::json partialJson(const nlohmann::json& study, const std::string& title
          {keys::kFailedRuns, e.failed_runs},
          {keys::kDivergedRuns, e.diverged_runs},
          {keys::kPerRun, per_run},
-         {keys::kAccumulator, e.accumulator.toJson()},
-         {keys::kAccumulatorWithoutDiverged, e.accumulator_without_diverged.toJson()}});
+         {keys::kAccumulator, accumulatorJson(e.accumulator)},
+         {keys::kAccumulatorWithoutDiverged, accumulatorJson(e.accumulator_without_diverged)}});
   }
   return j;
+}
+
+bool isPartialResult(const nlohmann::json& j) {
+  return j.is_object() && j.contains(keys::kFormat) && j[keys::kFormat] == keys::kPartialFormat;
 }
 
 void writePartial(const std::string& path, const nlohmann::json& partial) {
@@ -100,15 +105,18 @@ T field(const nlohmann::json& j, const char* key, const std::string& path,
 }
 
 /// Refuses an estimator name from a file that could not be one (it becomes a file name of
-/// --out-dir and a table column): [a-z0-9-], 1 to 64 characters (docs/reliability.md).
+/// --out-dir and a table column): [a-z0-9][a-z0-9.-]*, 1 to 64 characters
+/// (docs/reliability.md).
 void checkEstimatorName(const std::string& name, const std::string& path) {
-  const bool ok =
-      !name.empty() && name.size() <= 64 && std::all_of(name.begin(), name.end(), [](char c) {
-        return (c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') || c == '-';
-      });
+  const auto allowed = [](char c) {
+    return (c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') || c == '-' || c == '.';
+  };
+  const bool ok = !name.empty() && name.size() <= 64 && name[0] != '-' && name[0] != '.' &&
+                  std::all_of(name.begin(), name.end(), allowed);
   if (!ok)
     throw core::InputError(path, 0,
-                           "expected estimator names of letters a-z, digits and '-', found '" +
+                           "expected estimator names of letters a-z, digits, '-' and '.' (not "
+                           "first), found '" +
                                name.substr(0, 40) + "'");
 }
 
@@ -134,11 +142,11 @@ void requireFiniteStatistics(const MonteCarloEstimatorResult& e, const std::stri
 }
 
 Partial loadPartialFields(const std::string& path, const nlohmann::json& j) {
-  if (!j.is_object() || !j.contains(keys::kFormat) || j[keys::kFormat] != keys::kPartialFormat)
+  if (!isPartialResult(j))
     throw core::InputError(path, 0,
                            std::string("expected a partial result (\"format\": \"") +
                                keys::kPartialFormat +
-                               "\", written by ocslam-montecarlo --partial)");
+                               "\", what ocslam-montecarlo writes for one shard)");
   if (field<int>(j, keys::kVersion, path, "an integer") != keys::kPartialVersion)
     throw core::InputError(path, 0, "expected version " + std::to_string(keys::kPartialVersion));
   Partial p;
@@ -179,8 +187,8 @@ Partial loadPartialFields(const std::string& path, const nlohmann::json& j) {
       throw core::InputError(path, 0,
                              e.name + ": expected non-negative times, counters and failed_runs");
     try {
-      e.accumulator = eval::MonteCarloAccumulator::fromJson(
-          field<nlohmann::json>(f, keys::kAccumulator, path, "an object"));
+      e.accumulator =
+          accumulatorFromJson(field<nlohmann::json>(f, keys::kAccumulator, path, "an object"));
     } catch (const std::invalid_argument& ex) {
       throw core::InputError(path, 0, e.name + ": " + ex.what());
     }
@@ -190,7 +198,7 @@ Partial loadPartialFields(const std::string& path, const nlohmann::json& j) {
                                  std::to_string(p.result.runs) + " runs");
     e.diverged_runs = field<int>(f, keys::kDivergedRuns, path, "an integer");
     try {
-      e.accumulator_without_diverged = eval::MonteCarloAccumulator::fromJson(
+      e.accumulator_without_diverged = accumulatorFromJson(
           field<nlohmann::json>(f, keys::kAccumulatorWithoutDiverged, path, "an object"));
     } catch (const std::invalid_argument& ex) {
       throw core::InputError(path, 0, e.name + ": " + ex.what());

@@ -21,6 +21,9 @@ nlohmann::json partialJson(const nlohmann::json& study, const std::string& title
                            const replay::Shard& shard, const replay::MonteCarloResult& result,
                            int threads);
 
+/// True if `j` is a partial result (its "format" is keys::kPartialFormat), not a result.
+bool isPartialResult(const nlohmann::json& j);
+
 /// Writes a partial result (compact JSON and a newline), atomically.
 void writePartial(const std::string& path, const nlohmann::json& partial);
 

@@ -39,24 +39,24 @@ nlohmann::json observabilityJson(const std::string& input, const core::Recording
   nlohmann::json out = nlohmann::json::array();
   for (const replay::ObservabilityRow& r : rows) {
     nlohmann::json j;
-    j["step"] = r.step;
-    j["estimator"] = r.estimator;
-    j["failure"] = r.failure.empty() ? nlohmann::json(nullptr) : nlohmann::json(r.failure);
-    j["state_dim"] = r.state_dim;
-    j["nullspace_dim"] = r.nullspace_dim;
-    j["relative_tolerance"] = tolerance;
-    j["smallest_relative_singular_values"] = r.smallest;  // smallest first
-    j["largest_singular_value"] = r.largest_singular_value;
-    j["angle_to_true_rad"] = angle(r.angle_to_true_rad);
-    j["weakest3_angle_to_true_rad"] = angle(r.weakest3_angle_to_true_rad);
+    j[keys::kObservabilityStep] = r.step;
+    j[keys::kObservabilityEstimator] = r.estimator;
+    j[keys::kFailure] = r.failure.empty() ? nlohmann::json(nullptr) : nlohmann::json(r.failure);
+    j[keys::kObservabilityStateDim] = r.state_dim;
+    j[keys::kObservabilityNullspaceDim] = r.nullspace_dim;
+    j[keys::kObservabilityTolerance] = tolerance;
+    j[keys::kObservabilitySmallest] = r.smallest;  // smallest first
+    j[keys::kObservabilityLargest] = r.largest_singular_value;
+    j[keys::kObservabilityAngleToTrue] = angle(r.angle_to_true_rad);
+    j[keys::kObservabilityWeakest3AngleToTrue] = angle(r.weakest3_angle_to_true_rad);
     out.push_back(j);
   }
   nlohmann::json j;
   j[keys::kVersion] = version();
   j[keys::kInput] = input;
   j[keys::kPoses] = recording.steps.size();
-  j["has_truth"] = recording.hasTruth();
-  j["rows"] = out;
+  j[keys::kObservabilityHasTruth] = recording.hasTruth();
+  j[keys::kObservabilityRows] = out;
   return j;
 }
 

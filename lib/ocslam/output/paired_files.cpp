@@ -5,13 +5,14 @@
 
 #include "ocslam/core/input_error.h"
 #include "ocslam/output/json_keys.h"
+#include "ocslam/output/monte_carlo_partial.h"
 
 namespace ocslam::output {
 
 const std::vector<DerivedMetric>& derivedMetrics() {
   static const std::vector<DerivedMetric> m = {
-      {"robot_pose_nees_log_distance", keys::kPoseNees, 3.0},
-      {"landmark_position_nees_log_distance", keys::kLandmarkNees, 2.0},
+      {keys::kPoseNeesLogDistance, keys::kPoseNees, 3.0},
+      {keys::kLandmarkNeesLogDistance, keys::kLandmarkNees, 2.0},
   };
   return m;
 }
@@ -108,9 +109,10 @@ std::vector<eval::PairedSample> pairedSamples(
   bool first_monte_carlo = false;
   std::map<std::string, std::string> recordings;  // replay: recording (and robot) -> file
   for (const auto& [path, j] : results) {
-    if (j.is_object() && j.contains(keys::kFormat) && j[keys::kFormat] == keys::kPartialFormat)
+    if (isPartialResult(j))
       throw core::InputError(path, 0,
-                             "expected a result, not a partial (merge partials with --merge)");
+                             "expected a result, not a partial (a shard's sums: partials are "
+                             "merged into a result first)");
     if (!j.is_object() || !j.contains(keys::kFilters) || !j[keys::kFilters].is_array())
       throw core::InputError(path, 0,
                              "expected an ocslam result (JSON of ocslam-replay or "
@@ -134,7 +136,7 @@ std::vector<eval::PairedSample> pairedSamples(
       if (!j.contains(keys::kInput) || !j[keys::kInput].is_string())
         throw core::InputError(path, 0, "expected the replay's \"input\" (a string)");
       std::string recording = j[keys::kInput];
-      const auto robot = j.find("robot");
+      const auto robot = j.find(keys::kRobot);
       if (robot != j.end() && !robot->is_null()) recording += " (robot " + robot->dump() + ")";
       const auto [seen, fresh] = recordings.emplace(recording, path);
       if (!fresh)
@@ -178,22 +180,22 @@ nlohmann::json number(double v) {
 
 nlohmann::json pairedComparisonJson(const std::string& a, const std::string& b,
                                     const std::string& metric, const eval::PairedComparison& c) {
-  return {{"a", a},
-          {"b", b},
-          {"metric", metric},
-          {"n", c.n},
-          {"wins", c.wins},
-          {"losses", c.losses},
-          {"ties", c.ties},
-          {"failed_a", c.failed_a},
-          {"failed_b", c.failed_b},
-          {"estimate", number(c.estimate)},
-          {"ci_low", number(c.ci_low)},
-          {"ci_high", number(c.ci_high)},
-          {"confidence", c.confidence},
-          {"sign_p", c.sign_p},
-          {"wilcoxon_p", c.wilcoxon_p},
-          {"wilcoxon_method", c.wilcoxon_exact ? "exact" : "normal"}};
+  return {{keys::kPairedA, a},
+          {keys::kPairedB, b},
+          {keys::kPairedMetric, metric},
+          {keys::kPairedCount, c.n},
+          {keys::kPairedWins, c.wins},
+          {keys::kPairedLosses, c.losses},
+          {keys::kPairedTies, c.ties},
+          {keys::kPairedFailedA, c.failed_a},
+          {keys::kPairedFailedB, c.failed_b},
+          {keys::kPairedEstimate, number(c.estimate)},
+          {keys::kPairedCiLow, number(c.ci_low)},
+          {keys::kPairedCiHigh, number(c.ci_high)},
+          {keys::kPairedConfidence, c.confidence},
+          {keys::kPairedSignP, c.sign_p},
+          {keys::kPairedWilcoxonP, c.wilcoxon_p},
+          {keys::kPairedWilcoxonMethod, c.wilcoxon_exact ? "exact" : "normal"}};
 }
 
 }  // namespace ocslam::output

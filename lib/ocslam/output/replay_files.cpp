@@ -13,45 +13,59 @@ namespace ocslam::output {
 using replay::EstimatorRun;
 using replay::StepEstimate;
 
+std::vector<std::pair<std::string, double>> workCounters(const eval::WorkReport& w) {
+  std::vector<std::pair<std::string, double>> c = w.counters;
+  if (w.cpu_split) {
+    c.emplace_back(keys::kAssociationCpu, w.cpu_split->association_s);
+    c.emplace_back(keys::kIncrementalCpu, w.cpu_split->incremental_s);
+  }
+  return c;
+}
+
 nlohmann::json estimatorJson(const eval::EstimatorReport& r) {
   nlohmann::json j;
   j[keys::kName] = r.name;
   auto num = [&](bool ok, double v) { return ok ? nlohmann::json(v) : nlohmann::json(nullptr); };
-  const bool lm = r.scored && r.errors.has_landmarks;
-  j[keys::kPositionRmse] = num(r.scored, r.errors.robot_position_rmse_m);
-  const bool pose = r.scored && r.errors.has_heading;
-  j[keys::kHeadingRmse] = num(pose, r.errors.robot_heading_rmse_rad);
-  j[keys::kPoseNees] = num(pose, r.errors.robot_pose_nees);
-  j[keys::kPositionSigma] = num(r.scored, r.errors.robot_position_sigma_m);
-  j[keys::kHeadingSigma] = num(pose, r.errors.robot_heading_sigma_rad);
-  if (r.pose_nees_in_band_fraction >= 0) j[keys::kPoseNeesInBand] = r.pose_nees_in_band_fraction;
-  j[keys::kScoredPoses] =
-      r.scored ? nlohmann::json(r.errors.scored_steps) : nlohmann::json(nullptr);
-  j[keys::kLandmarkRmse] = num(lm, r.errors.landmark_position_rmse_m);
-  j[keys::kLandmarkNees] = num(lm, r.errors.landmark_position_nees);
-  j[keys::kCpuTime] = r.cpu_time_s;
-  j[keys::kFinalPose] = {r.final_pose(0), r.final_pose(1), r.final_pose(2)};
-  j[keys::kOutliersRejected] = r.outliers_rejected;
-  j[keys::kCholeskyJitters] = r.cholesky_jitters;
-  if (r.associated)
-    j[keys::kAssociation] = {{"matched", r.associated_matched},
-                             {"ambiguous_dropped", r.associated_ambiguous},
-                             {"clutter_dropped", r.associated_clutter}};
-  if (!r.work_counters.empty()) {
+  const eval::Accuracy& a = r.accuracy;
+  const eval::ErrorSummary& e = a.errors;
+  const bool lm = a.scored && e.has_landmarks;
+  j[keys::kPositionRmse] = num(a.scored, e.robot_position_rmse_m);
+  const bool pose = a.scored && e.has_heading;
+  j[keys::kHeadingRmse] = num(pose, e.robot_heading_rmse_rad);
+  j[keys::kPoseNees] = num(pose, e.robot_pose_nees);
+  j[keys::kPositionSigma] = num(a.scored, e.robot_position_sigma_m);
+  j[keys::kHeadingSigma] = num(pose, e.robot_heading_sigma_rad);
+  if (a.pose_nees_in_band_fraction) j[keys::kPoseNeesInBand] = *a.pose_nees_in_band_fraction;
+  j[keys::kScoredPoses] = a.scored ? nlohmann::json(e.scored_steps) : nlohmann::json(nullptr);
+  j[keys::kLandmarkRmse] = num(lm, e.landmark_position_rmse_m);
+  j[keys::kLandmarkNees] = num(lm, e.landmark_position_nees);
+  j[keys::kCpuTime] = r.work.cpu_time_s;
+  j[keys::kOutliersRejected] = r.work.outliers_rejected;
+  j[keys::kCholeskyJitters] = r.work.cholesky_jitters;
+  if (r.association)
+    j[keys::kAssociation] = {{keys::kAssociationMatched, r.association->matched},
+                             {keys::kAssociationAmbiguous, r.association->ambiguous_dropped},
+                             {keys::kAssociationClutter, r.association->clutter_dropped}};
+  const std::vector<std::pair<std::string, double>> counters = workCounters(r.work);
+  if (!counters.empty()) {
     nlohmann::json c = nlohmann::json::object();
-    for (const auto& [key, value] : r.work_counters) c[key] = value;
+    for (const auto& [key, value] : counters) c[key] = value;
     j[keys::kWorkCounters] = c;
   }
-  j[keys::kFailure] = r.failure_step >= 0
-                          ? nlohmann::json{{"step", r.failure_step}, {"reason", r.failure_reason}}
-                          : nlohmann::json(nullptr);
-  j[keys::kLandmarksMapped] =
-      r.landmarks_mapped >= 0 ? nlohmann::json(r.landmarks_mapped) : nlohmann::json(nullptr);
-  j["alignment"] = {{"mode", r.alignment}};
-  if (r.alignment != "none")
-    j["alignment"].update(
-        {{"theta_rad", r.alignment_transform.theta},
-         {"translation_m", {r.alignment_transform.t(0), r.alignment_transform.t(1)}}});
+  if (r.run) {  // a single run's outcome (a Monte-Carlo row has its failed runs instead)
+    const eval::RunOutcome& o = *r.run;
+    j[keys::kFinalPose] = {o.final_pose(0), o.final_pose(1), o.final_pose(2)};
+    j[keys::kFailure] = o.failed() ? nlohmann::json{{keys::kFailureStep, o.failure_step},
+                                                    {keys::kFailureReason, o.failure_reason}}
+                                   : nlohmann::json(nullptr);
+    j[keys::kLandmarksMapped] = o.landmarks_mapped;
+  }
+  const eval::AlignmentReport& al = r.alignment;
+  j[keys::kAlignment] = {{keys::kAlignmentMode, eval::alignmentModeName(al.mode)}};
+  if (al.mode != eval::AlignmentMode::kNone)
+    j[keys::kAlignment].update({{keys::kAlignmentTheta, al.T_ref_est.theta()},
+                                {keys::kAlignmentTranslation,
+                                 {al.T_ref_est.translation()(0), al.T_ref_est.translation()(1)}}});
   return j;
 }
 

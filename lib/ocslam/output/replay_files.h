@@ -6,6 +6,7 @@
 
 #include <nlohmann/json.hpp>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "ocslam/core/recording.h"
@@ -15,8 +16,14 @@
 
 namespace ocslam::output {
 
-/// {"name":..., "robot_position_rmse_m":..., ...} for one estimator (null where not scored).
+/// {"name":..., "robot_position_rmse_m":..., ...} for one estimator (null where not scored):
+/// every part of the report it has (a single run's outcome, the association, the counters, the
+/// alignment; docs/outputs.md).
 nlohmann::json estimatorJson(const eval::EstimatorReport& r);
+
+/// The estimator's work counters and, for one that reports a CPU split, association_cpu_s and
+/// incremental_cpu_s after them: the JSON's `counters` and what ocslam-replay -v prints.
+std::vector<std::pair<std::string, double>> workCounters(const eval::WorkReport& w);
 
 /// The root object of ocslam-replay --json. `reference` nullptr: not scored ("reference": null).
 nlohmann::json replayJson(const std::string& input, const std::string& format_name,

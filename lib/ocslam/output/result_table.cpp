@@ -75,7 +75,8 @@ ResultTable aggregateResults(const std::vector<std::pair<std::string, nlohmann::
   for (const auto& [path, j] : results) {
     if (j.is_object() && j.contains(keys::kFormat) && j[keys::kFormat] == keys::kPartialFormat)
       throw core::InputError(path, 0,
-                             "expected a result, not a partial (merge partials with --merge)");
+                             "expected a result, not a partial (a shard's sums: partials are "
+                             "merged into a result first)");
     if (!j.is_object() || !j.contains(keys::kFilters) || !j[keys::kFilters].is_array() ||
         !((j.contains(keys::kInput) && j[keys::kInput].is_string()) ||
           (j.contains(keys::kScenario) && j[keys::kScenario].is_string())))
@@ -122,7 +123,7 @@ ResultTable aggregateResults(const std::vector<std::pair<std::string, nlohmann::
       const auto per_run = f.find(keys::kPerRun);
       if (per_run == f.end()) {  // a replay: one run
         ++t.rows[r].runs;
-        const auto failure = f.find("failure");
+        const auto failure = f.find(keys::kFailure);
         if (failure != f.end() && !failure->is_null()) {
           ++t.rows[r].failed;
           continue;

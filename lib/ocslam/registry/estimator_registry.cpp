@@ -4,6 +4,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "ocslam/batch/isam16.h"
 #include "ocslam/batch/isam_like.h"
 #include "ocslam/estimators/constant_size_ukf.h"
 #include "ocslam/estimators/ekf.h"
@@ -12,6 +13,7 @@
 namespace ocslam::registry {
 namespace {
 
+using batch::Isam16;
 using batch::IsamLike;
 using estimators::ConstantSizeUkf;
 using estimators::Ekf;
@@ -79,6 +81,10 @@ std::vector<EstimatorDescriptor> builtInRows() {
           "naive UKF over the whole state: cubic per step", factory<FullStateUkf>()),
       row("isam-like", 0, "incremental smoother with periodic full re-solves (only when named)",
           factory<IsamLike>()),
+      row("isam-1.6", 0,
+          "iSAM 1.6 with the paper's standard parameters: stale rows between batch steps "
+          "(only when named)",
+          factory<Isam16>()),
   };
 }
 
@@ -125,10 +131,15 @@ const EstimatorDescriptor& findEstimator(const std::string& name) {
 
 void registerEstimator(EstimatorDescriptor descriptor) {
   const std::string& n = descriptor.name;
-  const bool well_formed = !n.empty() && std::all_of(n.begin(), n.end(), [](char c) {
-    return (c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') || c == '-';
-  });
-  if (!well_formed) throw std::invalid_argument("estimator name '" + n + "' is not [a-z0-9-]+");
+  // A letter or digit first, then letters, digits, '-' and '.' (a version: isam-1.6): it
+  // becomes a file name and a table column (docs/reliability.md).
+  const auto allowed = [](char c) {
+    return (c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') || c == '-' || c == '.';
+  };
+  const bool well_formed =
+      !n.empty() && n[0] != '-' && n[0] != '.' && std::all_of(n.begin(), n.end(), allowed);
+  if (!well_formed)
+    throw std::invalid_argument("estimator name '" + n + "' is not [a-z0-9][a-z0-9.-]*");
   if (n == "all") throw std::invalid_argument("estimator name 'all' is reserved");
   if (lookUp(n)) throw std::invalid_argument("estimator '" + n + "' is already registered");
   if (!descriptor.make) throw std::invalid_argument("estimator '" + n + "' has no factory");

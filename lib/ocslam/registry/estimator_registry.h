@@ -6,7 +6,8 @@
 //
 // Adding an estimator:
 //   1. Write the class (estimators/ for a filter, batch/ for a smoother), a subclass of
-//      estimators::Estimator whose name() returns the new name (lower case, digits, '-').
+//      estimators::Estimator whose name() returns the new name (lower case, digits, '-', and
+//      '.' after the first character: isam-1.6).
 //      If its propagation reads the next pose's landmark ids (as the OC-EKF does), override
 //      Estimator::readsUpcomingLandmarkIds() and setUpcomingLandmarkIds(); the replay engine
 //      then hands them over before each propagation.
@@ -33,7 +34,7 @@ using EstimatorFactory =
 
 /// What the apps and tests need to know of an estimator without building it.
 struct EstimatorDescriptor {
-  std::string name;         ///< [a-z0-9-]+, as the apps accept it; the estimator's name()
+  std::string name;         ///< [a-z0-9][a-z0-9.-]*, as the apps accept it; the estimator's name()
   std::string description;  ///< one line
   EstimatorFactory make;    ///< builds the estimator with the given options
   /// Runs only on recordings with TRUTH lines (Estimator::needsTruth()).
@@ -59,7 +60,8 @@ const std::vector<EstimatorDescriptor>& estimatorDescriptors();
 /// The descriptor named `name`; throws std::invalid_argument naming the valid names.
 const EstimatorDescriptor& findEstimator(const std::string& name);
 /// Adds an estimator built outside this table (not thread-safe: register before any lookup on
-/// another thread). Throws std::invalid_argument for a name that is empty, not [a-z0-9-]+,
+/// another thread). Throws std::invalid_argument for a name that is empty, not
+/// [a-z0-9][a-z0-9.-]*,
 /// "all" or already taken, and for a missing factory.
 void registerEstimator(EstimatorDescriptor descriptor);
 

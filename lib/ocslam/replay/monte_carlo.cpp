@@ -36,7 +36,7 @@ std::uint64_t runSeed(std::uint64_t seed, int run) {
 Shard parseShard(const std::string& text) {
   const auto slash = text.find('/');
   const auto bad = [&]() {
-    return std::invalid_argument("--shard '" + text + "': expected K/N with 1 <= K <= N");
+    return std::invalid_argument("expected a shard K/N with 1 <= K <= N, found '" + text + "'");
   };
   if (slash == std::string::npos) throw bad();
   Shard s;
@@ -106,6 +106,8 @@ MonteCarloResult runMonteCarlo(const std::function<core::Recording(std::uint64_t
     if (result.step_times.empty()) result.step_times = std::move(out.times);
   };
 
+  EvaluationOptions evaluation;  // scored against each run's truth
+  evaluation.estimator = options.estimator;
   auto worker = [&]() {
     while (true) {
       const int i = next.fetch_add(1);
@@ -117,7 +119,7 @@ MonteCarloResult runMonteCarlo(const std::function<core::Recording(std::uint64_t
         out.run = options.first_run + i;
         out.seed = seed;
         for (const std::string& n : names) {
-          EstimatorRun run = runAndScore(rec, n, options.estimator);
+          EstimatorRun run = runAndScore(rec, n, evaluation);
           out.errors.push_back(std::move(run.errors));
           out.cpu.push_back(run.result.cpu_time_s);
           out.outliers.push_back(run.result.counters.outliers_rejected);

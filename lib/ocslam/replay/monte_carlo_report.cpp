@@ -9,19 +9,19 @@ std::vector<eval::EstimatorReport> monteCarloRows(const MonteCarloResult& result
   for (const auto& e : result.estimators) {
     eval::EstimatorReport r;
     r.name = e.name;
-    r.errors = e.accumulator.summary();
-    r.cpu_time_s = e.cpu_time_s;
-    r.outliers_rejected = e.outliers_rejected;
-    r.cholesky_jitters = e.cholesky_jitters;
-    r.failed_runs = e.failed_runs;
-    r.scored = e.accumulator.runs() > 0;
-    r.has_run_statistics = true;
-    r.diverged_runs = e.diverged_runs;
-    if (r.scored) {
-      r.median_pose_nees = runDistributions(e).robot_pose_nees.median;
+    r.accuracy.errors = e.accumulator.summary();
+    r.accuracy.scored = e.accumulator.runs() > 0;
+    r.work.cpu_time_s = e.cpu_time_s;
+    r.work.outliers_rejected = e.outliers_rejected;
+    r.work.cholesky_jitters = e.cholesky_jitters;
+    eval::MonteCarloStatistics& m = r.monte_carlo.emplace();
+    m.failed_runs = e.failed_runs;
+    m.diverged_runs = e.diverged_runs;
+    if (r.accuracy.scored) {
+      m.median_pose_nees = runDistributions(e).robot_pose_nees.median;
       const StudyVerdict v = studyVerdict(e);
-      r.anees_inside_fraction = v.pose.inside_fraction;
-      r.consistent = v.pose.consistent;
+      m.anees_inside_fraction = v.pose.inside_fraction;
+      m.consistent = v.pose.consistent;
     }
     rows.push_back(r);
   }

@@ -22,7 +22,7 @@ double ObservabilityRow::smallestAt(int i) const {
 std::vector<int> reportSteps(std::vector<int> steps, int every, int last) {
   for (int k : steps)
     if (k > last)
-      throw std::invalid_argument("--steps: step " + std::to_string(k) + " is beyond the last (" +
+      throw std::invalid_argument("step " + std::to_string(k) + " is beyond the last (" +
                                   std::to_string(last) + ")");
   if (every > 0)
     for (int k = every; k < last; k += every) steps.push_back(k);

@@ -5,8 +5,8 @@
 #include <cstdio>
 #include <stdexcept>
 
-#include "ocslam/batch/map_reference.h"
 #include "ocslam/core/input_error.h"
+#include "ocslam/io/map_reference.h"
 #include "ocslam/io/position_fixes.h"
 
 namespace ocslam::replay {
@@ -18,15 +18,22 @@ std::vector<int> scoredLandmarks(const core::Recording& rec, const std::string& 
                                  bool map_reference,
                                  const std::map<int, Eigen::Vector2d>& candidates) {
   if (landmarks != "known" && landmarks != "unknown" && landmarks != "all" && landmarks != "auto")
-    throw std::invalid_argument("--landmarks must be known, unknown, all or auto");
+    throw std::invalid_argument(
+        "the landmark scoring set must be known, unknown, all or auto (found '" +
+        landmarks.substr(0, 40) + "')");
   std::vector<int> ids;
   if (landmarks == "known" || (landmarks == "auto" && map_reference && !rec.known.empty())) {
     for (const auto& [id, k] : rec.known) ids.push_back(id);
-    if (ids.empty()) throw std::invalid_argument("--landmarks known: no KNOWN landmarks");
+    if (ids.empty())
+      throw std::invalid_argument(
+          "the landmark scoring set is the KNOWN landmarks, but the recording has none");
   } else if (landmarks == "unknown") {
     for (const auto& [id, p] : candidates)
       if (!rec.known.count(id)) ids.push_back(id);
-    if (ids.empty()) throw std::invalid_argument("--landmarks unknown: every landmark is KNOWN");
+    if (ids.empty())
+      throw std::invalid_argument(
+          "the landmark scoring set is the landmarks that are not KNOWN, but every landmark is "
+          "KNOWN");
   }
   return ids;
 }
@@ -38,7 +45,7 @@ std::string timeText(double t) {
 }
 
 eval::Reference mapReference(const core::Recording& rec, const ReferenceRequest& request) {
-  const batch::MapReference ref = batch::loadMapReference(request.map_path);
+  const io::MapReference ref = io::loadMapReference(request.map_path);
   if (ref.poses.size() < rec.steps.size() ||
       (!request.input_truncated && ref.poses.size() != rec.steps.size()))
     throw core::InputError(request.map_path, 0,
@@ -63,7 +70,7 @@ eval::Reference mapReference(const core::Recording& rec, const ReferenceRequest&
     return m;
   }());
   std::vector<core::Pose2> poses;
-  for (const batch::ReferencePose& p : ref.poses) poses.push_back(p.x);
+  for (const io::ReferencePose& p : ref.poses) poses.push_back(p.x);
   if (poses.size() > rec.steps.size()) poses.resize(rec.steps.size());  // --max-poses
   std::map<int, Eigen::Vector2d> lms;
   for (const auto& [id, l] : ref.landmarks) lms[id] = l.p;
@@ -80,7 +87,8 @@ std::optional<eval::Reference> selectReference(const io::Dataset& data,
   if (!request.gps_path.empty() || dataset_gps) {
     const bool own = request.gps_path.empty() || request.gps_path == "dataset";
     const auto fixes = own ? data.gps : io::loadPositionFixes(request.gps_path);
-    if (fixes.empty()) throw std::invalid_argument("--gps dataset: this dataset has no GPS");
+    if (fixes.empty())
+      throw std::invalid_argument("the reference is the dataset's own GPS, but it has none");
     return eval::gpsReference(rec, fixes, request.gps_max_dt, request.gps_max_gap);
   }
   if (rec.hasTruth()) {

@@ -1,26 +1,8 @@
 #include "ocslam/replay/replay_engine.h"
 
 #include "ocslam/core/cpu_clock.h"
-#include "ocslam/estimators/covariance_propagation.h"
 
 namespace ocslam::replay {
-namespace {
-
-/// The robot after one EKF propagation of the estimator's current robot block (Phi_R and G_R at
-/// the current estimate): what the next ids are guessed against.
-association::RobotPrediction predictRobot(const estimators::SlamState& s,
-                                          const core::MotionModel& motion, const core::Step& prev,
-                                          double dt) {
-  association::RobotPrediction robot;
-  const core::Pose2 x = s.robot();
-  robot.x = motion.propagate(x, prev.control, dt);
-  robot.Phi = core::MotionModel::robotJacobian(x.head<2>(), robot.x.head<2>());
-  const ControlJac G = motion.noiseJacobian(x(2), prev.control, dt);
-  robot.P_RR = estimators::propagateRobotCovariance(robot.Phi, s.robotCov(), G, prev.Q);
-  return robot;
-}
-
-}  // namespace
 
 ReplayResult replay(const core::Recording& recording, estimators::Estimator& estimator,
                     const StepCallback& on_step) {
@@ -66,9 +48,8 @@ ReplayResult replay(const core::Recording& recording, estimators::Estimator& est
           for (const core::Observation& obs : observations) next_ids.push_back(obs.landmark_id);
         } else if (predict_next_ids && !frame.empty()) {
           const double ta = core::threadCpuSeconds();
-          associator->predictIds(estimator.state(), *recording.measurement,
-                                 predictRobot(estimator.state(), *recording.motion, prev, dt),
-                                 frame, &next_ids);
+          associator->predictIds(estimator.predictNextFrame(prev.control, prev.Q, dt),
+                                 *recording.measurement, frame, &next_ids);
           association_cpu += core::threadCpuSeconds() - ta;
         }
         estimator.setUpcomingLandmarkIds(next_ids);

@@ -10,8 +10,10 @@
 // also reported alone). The OC-EKF's propagation needs the ids of the next pose's landmarks
 // (Estimator::readsUpcomingLandmarkIds, handed over by setUpcomingLandmarkIds before each
 // propagation) before the association runs; for such an estimator they are guessed by
-// DataAssociator::predictIds against an EKF-style prediction of the robot
-// (ReplayOptions::predict_next_ids); the other estimators get no ids and skip that pass.
+// DataAssociator::predictIds against the estimator's own prediction of its state at the next
+// pose (Estimator::predictNextFrame; ReplayOptions::predict_next_ids): the estimator answers,
+// the associator guesses, the engine only passes the ids on. The other estimators get no ids
+// and skip that pass.
 // Without an associator they are the recording's ids of the next step.
 // Without an associator, observations with landmark_id < 0 are skipped by the estimators.
 

@@ -12,6 +12,7 @@
 
 #include "ocslam/models/range_bearing_model.h"
 #include "ocslam/models/unicycle_model.h"
+#include "ocslam/sim/random.h"
 
 namespace ocslam::sim {
 namespace {
@@ -21,13 +22,15 @@ constexpr double kSqrt2 = 1.41421356237309504880;
 /// its walls are not hidden by the wall they sit on.
 constexpr double kOcclusionMargin = 0.01;
 constexpr std::size_t kMaxPoses = 10'000'000;
+/// The most decimals an output may be rounded to: a double holds 15 significant decimal digits.
+constexpr int kMaxOutputDecimals = 15;
 
 enum class Stream : std::uint32_t { kMap = 1, kNoise = 2, kKnownSubset = 3 };
 
-std::mt19937_64 makeEngine(std::uint64_t seed, Stream stream) {
+Engine makeEngine(std::uint64_t seed, Stream stream) {
   std::seed_seq seq{static_cast<std::uint32_t>(seed), static_cast<std::uint32_t>(seed >> 32),
                     static_cast<std::uint32_t>(stream)};
-  return std::mt19937_64(seq);
+  return Engine(seq);
 }
 
 void require(bool ok, const std::string& what) {
@@ -41,7 +44,8 @@ bool positiveFinite(double x) { return std::isfinite(x) && x > 0.0; }
 class Resolution {
  public:
   explicit Resolution(int decimals) : decimals_(decimals) {
-    for (int i = 0; i < decimals; ++i) scale_ *= 10.0;  // exact up to 1e22
+    constexpr double kDecimalBase = 10.0;
+    for (int i = 0; i < decimals; ++i) scale_ *= kDecimalBase;  // exact up to 1e22
   }
   double operator()(double x) const { return decimals_ < 0 ? x : std::round(x * scale_) / scale_; }
   /// Like operator() but never below one unit of the resolution (for standard deviations).
@@ -93,8 +97,8 @@ core::Recording generate(const World& world, std::uint64_t seed) {
   else
     rec.measurement = measurement;
 
-  std::mt19937_64 rng = makeEngine(seed, Stream::kNoise);
-  std::normal_distribution<double> gauss(0.0, 1.0);
+  Engine rng = makeEngine(seed, Stream::kNoise);
+  StandardNormal gauss;
   const Resolution resolution(world.noise ? world.decimals : -1);
   const double a = world.wheel_base, sigma = world.wheel_sigma;
   const bool own_turn_rate = world.turn_rate_sigma > 0.0;
@@ -212,13 +216,12 @@ std::vector<Eigen::Vector2d> circleLandmarks(const CircleScenario& s) {
   const double out_hi = (R + s.landmark_max_offset) * (R + s.landmark_max_offset);
   const double area_in = in_hi - in_lo, area_out = out_hi - out_lo;  // over pi
 
-  std::mt19937_64 rng = makeEngine(s.map_seed, Stream::kMap);
-  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  Engine rng = makeEngine(s.map_seed, Stream::kMap);
   std::vector<Eigen::Vector2d> landmarks;
   for (int i = 0; i < s.landmarks; ++i) {
-    const double u = unit(rng) * (area_in + area_out);
+    const double u = uniformReal(rng, 0.0, 1.0) * (area_in + area_out);
     const double r2 = u < area_in ? in_lo + u : out_lo + (u - area_in);
-    const double theta = 2.0 * core::kPi * unit(rng);
+    const double theta = 2.0 * core::kPi * uniformReal(rng, 0.0, 1.0);
     const double r = std::sqrt(r2);
     landmarks.push_back(circle.centre + r * Eigen::Vector2d(std::cos(theta), std::sin(theta)));
   }
@@ -267,7 +270,8 @@ void validate(const IndoorScenario& s) {
               std::isfinite(s.range_noise_fraction),
           "range noise must be positive");
   require(positiveFinite(s.bearing_noise), "bearing_noise must be positive");
-  require(s.output_decimals <= 15, "output_decimals must be <= 15");
+  require(s.output_decimals <= kMaxOutputDecimals,
+          "output_decimals must be <= " + std::to_string(kMaxOutputDecimals));
   require(positiveFinite(s.start_sigma_xy) && positiveFinite(s.start_sigma_phi),
           "start sigmas must be positive");
   require(poseCount(s) <= kMaxPoses, "too many poses");
@@ -305,15 +309,14 @@ std::vector<Eigen::Vector2d> indoorLandmarks(const IndoorScenario& s) {
   for (const Eigen::Vector2d& c : wall_corners)
     if (static_cast<int>(landmarks.size()) < s.landmarks) landmarks.push_back(c);
 
-  std::mt19937_64 rng = makeEngine(s.map_seed, Stream::kMap);
+  Engine rng = makeEngine(s.map_seed, Stream::kMap);
   const double outer_total = 4 * outer_len, total = outer_total + 4 * inner_len;
-  std::uniform_real_distribution<double> along(0.0, total);
   const std::size_t max_attempts = 1000 * static_cast<std::size_t>(s.landmarks) + 1000;
   std::size_t attempts = 0;
   while (static_cast<int>(landmarks.size()) < s.landmarks) {
     require(++attempts <= max_attempts,
             "cannot place the landmarks on the walls with the requested spacing");
-    const double u = along(rng);
+    const double u = uniformReal(rng, 0.0, total);
     const Eigen::Vector2d p = u < outer_total ? pointOnSquare(outer_lo, outer_len, u)
                                               : pointOnSquare(inner_lo, inner_len, u - outer_total);
     const bool too_close = std::any_of(
@@ -326,7 +329,7 @@ std::vector<Eigen::Vector2d> indoorLandmarks(const IndoorScenario& s) {
 
 /// KNOWN ids: the wall corners (ids 0-7) first, then a random subset of the others.
 std::vector<int> indoorKnownIds(const IndoorScenario& s) {
-  std::mt19937_64 rng = makeEngine(s.map_seed, Stream::kKnownSubset);
+  Engine rng = makeEngine(s.map_seed, Stream::kKnownSubset);
   std::vector<int> ids;
   const int corners = std::min(8, s.landmarks);
   for (int id = 0; id < std::min(corners, s.known_landmarks); ++id) ids.push_back(id);
@@ -334,8 +337,8 @@ std::vector<int> indoorKnownIds(const IndoorScenario& s) {
   for (int id = corners; id < s.landmarks; ++id) others.push_back(id);
   for (std::size_t i = 0; static_cast<int>(ids.size()) < s.known_landmarks; ++i) {
     // Partial Fisher-Yates: pick others[i] from the not yet picked others[i..].
-    std::uniform_int_distribution<std::size_t> pick(i, others.size() - 1);
-    std::swap(others[i], others[pick(rng)]);
+    const std::uint64_t pick = uniformInteger(rng, i, others.size() - 1);
+    std::swap(others[i], others[static_cast<std::size_t>(pick)]);
     ids.push_back(others[i]);
   }
   std::sort(ids.begin(), ids.end());
@@ -421,6 +424,9 @@ core::Recording simulate(const CircleScenario& s, std::uint64_t seed) {
   return generate(world, seed);
 }
 
+// The values set below are the paper's setups, each named by the field it sets and explained
+// beside it (docs/simulation.md).
+// NOLINTBEGIN(readability-magic-numbers)
 CircleScenario table2Scenario() {
   CircleScenario s;                           // Section VII-B: "the same simulation setup", with
   s.v = 0.5;                                  // v = 0.5 m/s on the same circle (radius v/w = 10 m),
@@ -436,6 +442,7 @@ CircleScenario table2LowNoiseScenario() {
   s.turn_rate_noise_fraction = 0.01;  // sigma_w = 1% of w = 5e-4 rad/s
   return s;
 }
+// NOLINTEND(readability-magic-numbers)
 
 core::Recording simulate(const IndoorScenario& s, std::uint64_t seed) {
   validate(s);

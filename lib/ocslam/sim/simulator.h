@@ -19,9 +19,9 @@
 //   * the initial estimate is the true start pose (0, 0, 0) with START sigmas
 //     (start_sigma_xy, start_sigma_xy, start_sigma_phi).
 //
-// Randomness: std::mt19937_64 and std::normal_distribution / std::uniform_real_distribution,
-// deterministic for a seed on one platform (the distributions are implementation-defined, so
-// another standard library may give other numbers). Independent streams, each seeded with
+// Randomness: std::mt19937_64 through ocslam's own samplers (sim/random.h), whose algorithms
+// are documented (docs/simulation.md, "Random numbers"), so a seed gives the same recording with
+// any standard library. Independent streams, each seeded with
 // std::seed_seq{low 32 bits, high 32 bits, stream tag}: from map_seed the map stream (landmark
 // positions) and the KNOWN-subset stream (one fixed map for all runs of a study), from seed the
 // noise stream (odometry and measurement noise). Per pose the noise stream is drawn in a fixed
@@ -41,6 +41,9 @@ namespace ocslam::sim {
 
 /// The paper's simulation of Section VII-A / Table I: 10 loops on a circle of radius
 /// v/w = 10 m, 20 landmarks near the path, very noisy sensors.
+// The defaults below are the scenario's parameters, each named by its field and documented
+// there (.clang-tidy: readability-magic-numbers asks for exactly that).
+// NOLINTBEGIN(readability-magic-numbers)
 struct CircleScenario {
   // Trajectory: constant commanded velocities, counter-clockwise.
   int loops = 10;    ///< loops around the circle
@@ -76,6 +79,7 @@ struct CircleScenario {
   /// per visible landmark (no range).
   bool bearing_only = false;
 };
+// NOLINTEND(readability-magic-numbers)
 
 /// The paper's bearing-only simulation of Section VII-B / Table II: the Table I circle and
 /// landmarks at v = 0.5 m/s (w = 0.05 rad/s, radius v/w = 10 m, 10 loops in 1258 poses),
@@ -129,6 +133,7 @@ std::size_t poseCount(const CircleScenario& scenario);
 /// decimal digits when noise is on (the sensor's resolution; sr is rounded before the noise is
 /// drawn, so the written sr is the sigma used). The rounding error, at most 5e-7, is below 1e-9
 /// of any noise variance; it keeps data/indoor.clog under 1 MB.
+// NOLINTBEGIN(readability-magic-numbers): the scenario's named parameters, as above
 struct IndoorScenario {
   // Trajectory.
   int loops = 11;
@@ -159,6 +164,7 @@ struct IndoorScenario {
   double start_sigma_phi = 1e-4;
   bool noise = true;
 };
+// NOLINTEND(readability-magic-numbers)
 
 /// Number of poses of an IndoorScenario: loops * 4 * (n + m) + 1.
 std::size_t poseCount(const IndoorScenario& scenario);
